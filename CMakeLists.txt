@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(tcbench VERSION 0.1.0 LANGUAGES CXX)
+
+# Options default on only when tcbench is the top-level project (fmt's habit), so that a
+# consumer embedding tcbench does not build our tests or inherit -Werror.
+set(TCBENCH_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(TCBENCH_BUILD_TESTS "Build the GoogleTest suite" ${TCBENCH_TOP_LEVEL})
+option(TCBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${TCBENCH_TOP_LEVEL})
+option(TCBENCH_WERROR "Treat compiler warnings as errors" ${TCBENCH_TOP_LEVEL})
+option(TCBENCH_SANITIZE "Sanitizers to enable: address,undefined or thread (empty: none)" "")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(tcbench_warnings INTERFACE)
+target_compile_options(tcbench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                                  $<$<BOOL:${TCBENCH_WERROR}>:-Werror>)
+if(TCBENCH_SANITIZE)
+  target_compile_options(tcbench_warnings INTERFACE -fsanitize=${TCBENCH_SANITIZE} -fno-omit-frame-pointer
+                                                    -fno-sanitize-recover=all)
+  target_link_options(tcbench_warnings INTERFACE -fsanitize=${TCBENCH_SANITIZE})
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+if(TCBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TCBENCH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

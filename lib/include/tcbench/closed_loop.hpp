@@ -1,0 +1,83 @@
+#pragma once
+/// \file closed_loop.hpp
+/// Receding-horizon simulation on the nominal model: at every step solve the OCP from the current
+/// state, apply the first input, shift the solution as the next warm start.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tcbench/ocp/ocp_solver.hpp"
+
+namespace tcbench {
+
+/// What the loop does when a solve fails (status not usable).
+enum class FailurePolicy {
+  kShiftedPlan,  ///< apply the next input of the last usable plan (documented fallback); stop if none is left
+  kStop,         ///< stop the simulation at the failed step
+};
+
+struct ClosedLoopSettings {
+  int steps = 150;
+  /// Converged once ||x(k)||_2 < convergence_tol.
+  double convergence_tol = 1e-3;
+  bool warm_start = true;
+  FailurePolicy on_failure = FailurePolicy::kShiftedPlan;
+  /// Stop early once the state norm has stayed below this for the rest of the steps? Never: the loop
+  /// always runs `steps` steps unless it stops on failure, so costs are comparable across strategies.
+
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+enum class ClosedLoopStatus {
+  kConverged,           ///< ||x|| < tol reached, constraints held, no solver failure
+  kNotConverged,        ///< ran all steps without reaching the tolerance
+  kConstraintViolated,  ///< a state or input left its box
+  kSolverFailed,        ///< at least one solve failed (the run may still have converged on the fallback)
+  kStopped,             ///< stopped early: failure with no plan left, or policy kStop
+  kDiverged,            ///< the state became non-finite (left the model's domain)
+};
+std::string_view to_string(ClosedLoopStatus status);
+
+struct StepRecord {
+  SolveStatus status = SolveStatus::kInvalidInput;
+  int iterations = 0;
+  double wall_time_s = 0.0;
+  double cpu_time_s = 0.0;
+  double mumps_wait_s = 0.0;
+  bool used_fallback = false;
+};
+
+struct ClosedLoopResult {
+  ClosedLoopStatus status = ClosedLoopStatus::kNotConverged;
+  Matrix x;            ///< nx x (K+1), states x(0..K)
+  Matrix u;            ///< nu x K, applied inputs
+  Vector stage_costs;  ///< l(x(k), u(k)), size K
+  std::vector<StepRecord> steps;
+  double closed_loop_cost = 0.0;  ///< sum_{k<K} l(x(k), u(k))
+  int first_converged_step = -1;  ///< first k with ||x(k)|| < tol, -1 if none
+  double final_state_norm = 0.0;
+  double max_constraint_violation = 0.0;
+  int solver_failures = 0;
+  /// true when ||x|| < tol was reached, every constraint held and no solve failed.
+  bool converged = false;
+};
+
+/// Runs the loop. Never throws on numerical trouble; x0 of the wrong size throws tcbench::Error.
+ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost& terminal, OcpSolver& solver,
+                                      const VectorView& x0, int horizon, const ClosedLoopSettings& settings);
+
+/// Summary statistics over the per-step solve records (successful and failed solves alike).
+struct SolveTimeSummary {
+  double wall_median_s = 0.0;
+  double wall_p95_s = 0.0;
+  double cpu_median_s = 0.0;
+  double iterations_median = 0.0;
+};
+SolveTimeSummary summarize_solves(const std::vector<StepRecord>& steps);
+
+/// Quantile by linear interpolation between order statistics (q in [0, 1]); 0 for an empty input.
+double quantile(std::vector<double> values, double q);
+
+}  // namespace tcbench

@@ -1,0 +1,448 @@
+// The only translation unit that includes Ipopt headers.
+#include "tcbench/ocp/ipopt_solver.hpp"
+
+#include <fmt/format.h>
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include <cmath>
+#include <sstream>
+
+#include "tcbench/error.hpp"
+#include "tcbench/ocp/mumps_lock.hpp"
+#include "tcbench/stopwatch.hpp"
+
+namespace tcbench {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+constexpr double kIpoptInfinity = 2e19;  // Ipopt treats |bound| >= 1e19 as no bound
+
+double finite_or_inf(double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInfinity : -kIpoptInfinity); }
+
+SolveStatus map_status(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return SolveStatus::kSuccess;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return SolveStatus::kAcceptable;
+    case Ipopt::Infeasible_Problem_Detected:
+      return SolveStatus::kInfeasible;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return SolveStatus::kSearchDirectionTooSmall;
+    case Ipopt::Diverging_Iterates:
+      return SolveStatus::kDivergingIterates;
+    case Ipopt::User_Requested_Stop:
+      return SolveStatus::kUserStop;
+    case Ipopt::Feasible_Point_Found:
+      return SolveStatus::kFeasiblePointFound;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return SolveStatus::kMaxIterations;
+    case Ipopt::Restoration_Failed:
+      return SolveStatus::kRestorationFailed;
+    case Ipopt::Error_In_Step_Computation:
+      return SolveStatus::kStepComputationError;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return SolveStatus::kMaxCpuTime;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return SolveStatus::kNotEnoughDegreesOfFreedom;
+    case Ipopt::Invalid_Problem_Definition:
+      return SolveStatus::kInvalidProblemDefinition;
+    case Ipopt::Invalid_Option:
+      return SolveStatus::kInvalidOption;
+    case Ipopt::Invalid_Number_Detected:
+      return SolveStatus::kInvalidNumberDetected;
+    case Ipopt::Unrecoverable_Exception:
+      return SolveStatus::kUnrecoverableException;
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return SolveStatus::kNonIpoptException;
+    case Ipopt::Insufficient_Memory:
+      return SolveStatus::kInsufficientMemory;
+    case Ipopt::Internal_Error:
+      return SolveStatus::kInternalError;
+  }
+  return SolveStatus::kInternalError;
+}
+
+// Multiple-shooting NLP. Variables z = [u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N]; block k holds
+// (u_k, x_{k+1}), so (x_k, u_k) for k >= 1 is one contiguous run of nx + nu variables, which makes
+// every Hessian block of the Lagrangian a dense lower triangle over consecutive indices.
+// Constraints g_k = f(x_k, u_k) - x_{k+1} = 0, k = 0..N-1.
+class OcpTnlp final : public Ipopt::TNLP {
+ public:
+  OcpTnlp(int nx, int nu, int horizon)
+      : nx_(nx),
+        nu_(nu),
+        nb_(nx + nu),
+        N_(horizon),
+        x_next_(nx),
+        A_(nx, nx),
+        B_(nx, nu),
+        H_(nx + nu, nx + nu),
+        Hf_(nx, nx),
+        grad_x_(nx),
+        grad_u_(nu),
+        x0_(nx) {}
+
+  void set_request(const Problem* problem, const TerminalCost* terminal, const VectorView& x0,
+                   const PrimalDual* warm) {
+    problem_ = problem;
+    terminal_ = terminal;
+    x0_ = x0;
+    warm_ = warm;
+  }
+
+  [[nodiscard]] int num_variables() const { return N_ * nb_; }
+  [[nodiscard]] int num_constraints() const { return N_ * nx_; }
+  [[nodiscard]] const PrimalDual& result() const { return result_; }
+  [[nodiscard]] double objective() const { return objective_; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = num_variables();
+    m = num_constraints();
+    nnz_jac_g = N_ * (nx_ * nu_ + nx_) + (N_ - 1) * nx_ * nx_;
+    nnz_h_lag = tri(nu_) + (N_ - 1) * tri(nb_) + tri(nx_);
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index, Number* z_l, Number* z_u, Index m, Number* g_l, Number* g_u) override {
+    const Box& X = problem_->system->state_box();
+    const Box& U = problem_->system->input_box();
+    for (int k = 0; k < N_; ++k) {
+      for (int i = 0; i < nu_; ++i) {
+        z_l[u_index(k) + i] = finite_or_inf(U.lower(i));
+        z_u[u_index(k) + i] = finite_or_inf(U.upper(i));
+      }
+      const bool terminal_state = (k + 1 == N_);  // x_N is free (no terminal set in any scheme)
+      for (int i = 0; i < nx_; ++i) {
+        z_l[x_index(k + 1) + i] = terminal_state ? -kIpoptInfinity : finite_or_inf(X.lower(i));
+        z_u[x_index(k + 1) + i] = terminal_state ? kIpoptInfinity : finite_or_inf(X.upper(i));
+      }
+    }
+    for (int j = 0; j < m; ++j) g_l[j] = g_u[j] = 0.0;
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_z, Number* z, bool init_bound_mult, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (warm_ != nullptr) {
+      if (init_z) Eigen::Map<Vector>(z, n) = warm_->z;
+      if (init_bound_mult) {
+        Eigen::Map<Vector>(z_L, n) = warm_->z_lower;
+        Eigen::Map<Vector>(z_U, n) = warm_->z_upper;
+      }
+      if (init_lambda) Eigen::Map<Vector>(lambda, m) = warm_->lambda;
+      return true;
+    }
+    // Cold start: inputs zero, every state equal to x0 (a rollout could diverge on unstable plants).
+    if (init_z) {
+      for (int k = 0; k < N_; ++k) {
+        for (int i = 0; i < nu_; ++i) z[u_index(k) + i] = 0.0;
+        for (int i = 0; i < nx_; ++i) z[x_index(k + 1) + i] = x0_(i);
+      }
+    }
+    if (init_bound_mult) {
+      Eigen::Map<Vector>(z_L, n).setZero();
+      Eigen::Map<Vector>(z_U, n).setZero();
+    }
+    if (init_lambda) Eigen::Map<Vector>(lambda, m).setZero();
+    return true;
+  }
+
+  bool eval_f(Index, const Number* z, bool, Number& obj) override {
+    const StageCost& cost = problem_->cost;
+    double total = cost.value(x0_, u_at(z, 0));
+    for (int k = 1; k < N_; ++k) total += cost.value(x_at(z, k), u_at(z, k));
+    total += terminal_->value(x_at(z, N_));
+    obj = total;
+    return std::isfinite(obj);
+  }
+
+  bool eval_grad_f(Index n, const Number* z, bool, Number* grad) override {
+    const StageCost& cost = problem_->cost;
+    Eigen::Map<Vector> g(grad, n);
+    cost.gradient(x0_, u_at(z, 0), grad_x_, g.segment(u_index(0), nu_));
+    for (int k = 1; k < N_; ++k) {
+      cost.gradient(x_at(z, k), u_at(z, k), g.segment(x_index(k), nx_), g.segment(u_index(k), nu_));
+    }
+    terminal_->gradient(x_at(z, N_), g.segment(x_index(N_), nx_));
+    return g.allFinite();
+  }
+
+  bool eval_g(Index, const Number* z, bool, Index m, Number* g) override {
+    const System& sys = *problem_->system;
+    Eigen::Map<Vector> out(g, m);
+    for (int k = 0; k < N_; ++k) {
+      sys.step(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), x_next_);
+      out.segment(k * nx_, nx_) = x_next_ - x_at(z, k + 1);
+    }
+    return out.allFinite();
+  }
+
+  bool eval_jac_g(Index, const Number* z, bool, Index, Index, Index* rows, Index* cols,
+                  Number* values) override {
+    Index e = 0;
+    if (values == nullptr) {
+      for (int k = 0; k < N_; ++k) {
+        const int r0 = k * nx_;
+        for (int r = 0; r < nx_; ++r) {
+          if (k > 0) {
+            for (int c = 0; c < nx_; ++c, ++e) set_entry(rows, cols, e, r0 + r, x_index(k) + c);
+          }
+          for (int c = 0; c < nu_; ++c, ++e) set_entry(rows, cols, e, r0 + r, u_index(k) + c);
+          set_entry(rows, cols, e++, r0 + r, x_index(k + 1) + r);
+        }
+      }
+      return true;
+    }
+    const System& sys = *problem_->system;
+    for (int k = 0; k < N_; ++k) {
+      sys.linearize(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), x_next_, A_, B_);
+      for (int r = 0; r < nx_; ++r) {
+        if (k > 0) {
+          for (int c = 0; c < nx_; ++c) values[e++] = A_(r, c);
+        }
+        for (int c = 0; c < nu_; ++c) values[e++] = B_(r, c);
+        values[e++] = -1.0;
+      }
+    }
+    return true;
+  }
+
+  bool eval_h(Index, const Number* z, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
+    Index e = 0;
+    if (values == nullptr) {
+      lower_triangle_structure(u_index(0), nu_, rows, cols, e);
+      for (int k = 1; k < N_; ++k) lower_triangle_structure(x_index(k), nb_, rows, cols, e);
+      lower_triangle_structure(x_index(N_), nx_, rows, cols, e);
+      return true;
+    }
+    const System& sys = *problem_->system;
+    const Matrix& Q = problem_->cost.Q();
+    const Matrix& R = problem_->cost.R();
+    for (int k = 0; k < N_; ++k) {
+      const Eigen::Map<const Vector> lam(lambda + k * nx_, nx_);
+      sys.lambda_hessian(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), lam, H_);
+      H_.topLeftCorner(nx_, nx_) += (2.0 * sigma) * Q;
+      H_.bottomRightCorner(nu_, nu_) += (2.0 * sigma) * R;
+      if (k == 0) {
+        lower_triangle_values(H_.bottomRightCorner(nu_, nu_), values, e);
+      } else {
+        lower_triangle_values(H_, values, e);
+      }
+    }
+    terminal_->hessian(x_at(z, N_), Hf_);
+    Hf_ *= sigma;
+    lower_triangle_values(Hf_, values, e);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* z, const Number* z_L, const Number* z_U,
+                         Index m, const Number*, const Number* lambda, Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    result_.z = Eigen::Map<const Vector>(z, n);
+    result_.z_lower = Eigen::Map<const Vector>(z_L, n);
+    result_.z_upper = Eigen::Map<const Vector>(z_U, n);
+    result_.lambda = Eigen::Map<const Vector>(lambda, m);
+    objective_ = obj_value;
+  }
+
+  [[nodiscard]] int u_index(int k) const { return k * nb_; }
+  [[nodiscard]] int x_index(int k) const { return (k - 1) * nb_ + nu_; }  // k >= 1
+
+ private:
+  static int tri(int d) { return d * (d + 1) / 2; }
+  static void set_entry(Index* rows, Index* cols, Index e, int r, int c) {
+    rows[e] = r;
+    cols[e] = c;
+  }
+  static void lower_triangle_structure(int start, int dim, Index* rows, Index* cols, Index& e) {
+    for (int r = 0; r < dim; ++r) {
+      for (int c = 0; c <= r; ++c, ++e) set_entry(rows, cols, e, start + r, start + c);
+    }
+  }
+  template <class M>
+  static void lower_triangle_values(const M& block, Number* values, Index& e) {
+    for (int r = 0; r < block.rows(); ++r) {
+      for (int c = 0; c <= r; ++c) values[e++] = block(r, c);
+    }
+  }
+  Eigen::Map<const Vector> u_at(const Number* z, int k) const { return {z + u_index(k), nu_}; }
+  Eigen::Map<const Vector> x_at(const Number* z, int k) const { return {z + x_index(k), nx_}; }
+
+  int nx_, nu_, nb_, N_;
+  const Problem* problem_ = nullptr;
+  const TerminalCost* terminal_ = nullptr;
+  const PrimalDual* warm_ = nullptr;
+  // Workspace, allocated once per structure so that callbacks never allocate.
+  Vector x_next_;
+  Matrix A_, B_, H_, Hf_;
+  Vector grad_x_, grad_u_;
+  Vector x0_;
+  PrimalDual result_;
+  double objective_ = 0.0;
+};
+
+}  // namespace
+
+std::optional<std::string> SolverSettings::validate() const {
+  if (!(tol > 0.0) || !std::isfinite(tol)) return fmt::format("tol must be positive, got {}", tol);
+  if (!(acceptable_tol >= tol) || !std::isfinite(acceptable_tol)) {
+    return fmt::format("acceptable_tol must be >= tol, got {}", acceptable_tol);
+  }
+  if (max_iter < 1) return fmt::format("max_iter must be >= 1, got {}", max_iter);
+  if (!(max_cpu_time > 0.0)) return fmt::format("max_cpu_time must be positive, got {}", max_cpu_time);
+  if (mu_strategy != "monotone" && mu_strategy != "adaptive") {
+    return fmt::format("mu_strategy must be 'monotone' or 'adaptive', got '{}'", mu_strategy);
+  }
+  if (print_level < 0 || print_level > 12)
+    return fmt::format("print_level must be in 0..12, got {}", print_level);
+  if (!(warm_start_mu_init > 0.0))
+    return fmt::format("warm_start_mu_init must be positive, got {}", warm_start_mu_init);
+  if (!(warm_start_bound_push > 0.0)) {
+    return fmt::format("warm_start_bound_push must be positive, got {}", warm_start_bound_push);
+  }
+  return std::nullopt;
+}
+
+struct IpoptOcpSolver::Impl {
+  SolverSettings settings;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<OcpTnlp> tnlp;
+  int nx = 0, nu = 0, horizon = 0;
+  bool structure_ready = false;  // a previous solve of this shape succeeded, so ReOptimize may reuse it
+
+  void set_common_options() {
+    auto opt = app->Options();
+    opt->SetNumericValue("tol", settings.tol);
+    opt->SetNumericValue("acceptable_tol", settings.acceptable_tol);
+    opt->SetIntegerValue("max_iter", settings.max_iter);
+    opt->SetNumericValue("max_cpu_time", settings.max_cpu_time);
+    opt->SetStringValue("mu_strategy", settings.mu_strategy);
+    opt->SetIntegerValue("print_level", settings.print_level);
+    opt->SetStringValue("sb", "yes");
+    opt->SetStringValue("hessian_approximation", "exact");
+  }
+};
+
+IpoptOcpSolver::IpoptOcpSolver(SolverSettings settings) : impl_(std::make_unique<Impl>()) {
+  if (auto problem = settings.validate()) throw Error("solver settings: " + *problem);
+  impl_->settings = std::move(settings);
+  impl_->app = new Ipopt::IpoptApplication(impl_->settings.print_level > 0);
+  std::istringstream no_options_file;  // never read a stray ipopt.opt from the working directory
+  if (impl_->app->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
+    throw Error("Ipopt failed to initialise");
+  }
+  impl_->set_common_options();
+}
+
+IpoptOcpSolver::~IpoptOcpSolver() = default;
+
+const SolverSettings& IpoptOcpSolver::settings() const { return impl_->settings; }
+
+OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& terminal, const VectorView& x0,
+                                  int horizon, const PrimalDual* warm_start) {
+  OcpSolution out;
+  out.horizon = horizon;
+  const int nx = problem.nx(), nu = problem.nu();
+  if (horizon < 1) throw Error(fmt::format("OCP horizon must be >= 1, got {}", horizon));
+  if (x0.size() != nx || !x0.allFinite()) {
+    out.status = SolveStatus::kInvalidInput;
+    return out;
+  }
+  Impl& s = *impl_;
+  const bool same_shape = Ipopt::IsValid(s.tnlp) && s.nx == nx && s.nu == nu && s.horizon == horizon;
+  if (!same_shape) {
+    s.tnlp = new OcpTnlp(nx, nu, horizon);
+    s.nx = nx;
+    s.nu = nu;
+    s.horizon = horizon;
+    s.structure_ready = false;
+  }
+  const int n = s.tnlp->num_variables(), m = s.tnlp->num_constraints();
+  if (warm_start != nullptr && (warm_start->z.size() != n || warm_start->lambda.size() != m ||
+                                warm_start->z_lower.size() != n || warm_start->z_upper.size() != n)) {
+    warm_start = nullptr;  // a warm start of another shape is useless, not an error
+  }
+  s.tnlp->set_request(&problem, &terminal, x0, warm_start);
+
+  auto opt = s.app->Options();
+  if (warm_start != nullptr) {
+    opt->SetStringValue("warm_start_init_point", "yes");
+    opt->SetNumericValue("mu_init", s.settings.warm_start_mu_init);
+    opt->SetNumericValue("warm_start_bound_push", s.settings.warm_start_bound_push);
+    opt->SetNumericValue("warm_start_mult_bound_push", s.settings.warm_start_bound_push);
+  } else {
+    opt->SetStringValue("warm_start_init_point", "no");
+    opt->SetNumericValue("mu_init", 0.1);
+  }
+  const bool reuse = s.settings.reuse_structure && s.structure_ready;
+  opt->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
+
+  const MumpsLockStats lock_before = mumps_lock_stats_thread();
+  const Stopwatch watch;
+  Ipopt::ApplicationReturnStatus status;
+  try {
+    status = reuse ? s.app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(s.tnlp)))
+                   : s.app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(s.tnlp)));
+  } catch (...) {
+    status = Ipopt::NonIpopt_Exception_Thrown;
+  }
+  out.wall_time_s = watch.wall_s();
+  out.cpu_time_s = watch.cpu_s();
+  out.mumps_wait_s = mumps_lock_stats_thread().wait_s - lock_before.wait_s;
+  out.status = map_status(status);
+  out.warm_started = warm_start != nullptr;
+  // Only a clean finish leaves Ipopt's internal structures in a state worth reusing.
+  s.structure_ready = is_usable(out.status) || out.status == SolveStatus::kMaxIterations;
+  if (auto stats = s.app->Statistics(); Ipopt::IsValid(stats)) out.iterations = stats->IterationCount();
+
+  const PrimalDual& r = s.tnlp->result();
+  if (r.z.size() != n) return out;  // Ipopt stopped before producing an iterate
+  out.iterate = r;
+  out.objective = s.tnlp->objective();
+  out.x.resize(nx, horizon + 1);
+  out.u.resize(nu, horizon);
+  out.x.col(0) = x0;
+  for (int k = 0; k < horizon; ++k) {
+    out.u.col(k) = r.z.segment(s.tnlp->u_index(k), nu);
+    out.x.col(k + 1) = r.z.segment(s.tnlp->x_index(k + 1), nx);
+  }
+  return out;
+}
+
+PrimalDual shift_warm_start(const OcpSolution& previous, const System& system) {
+  const int nx = system.nx(), nu = system.nu(), nb = nx + nu;
+  const PrimalDual& p = previous.iterate;
+  const auto n = p.z.size(), m = p.lambda.size();
+  PrimalDual w;
+  w.z.resize(n);
+  w.z_lower.resize(n);
+  w.z_upper.resize(n);
+  w.lambda.resize(m);
+  // Shift every block (u_k, x_{k+1}) one step forward; the last block repeats itself.
+  w.z.head(n - nb) = p.z.tail(n - nb);
+  w.z_lower.head(n - nb) = p.z_lower.tail(n - nb);
+  w.z_upper.head(n - nb) = p.z_upper.tail(n - nb);
+  w.z.tail(nb) = p.z.tail(nb);
+  w.z_lower.tail(nb) = p.z_lower.tail(nb);
+  w.z_upper.tail(nb) = p.z_upper.tail(nb);
+  w.lambda.head(m - nx) = p.lambda.tail(m - nx);
+  w.lambda.tail(nx) = p.lambda.tail(nx);
+  // Predict the new terminal state from the old one under the repeated last input.
+  if (previous.horizon >= 1) {
+    const Vector u_last = p.z.segment(n - nb, nu);
+    const Vector x_last = p.z.tail(nx);
+    Vector x_pred(nx);
+    system.step(x_last, u_last, x_pred);
+    if (x_pred.allFinite()) w.z.tail(nx) = x_pred;
+  }
+  return w;
+}
+
+}  // namespace tcbench

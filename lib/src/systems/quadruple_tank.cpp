@@ -1,0 +1,96 @@
+// Quadruple tank (Johansson 2000, minimum-phase setting; theory §7.4) in deviation coordinates about
+// the exact equilibrium for the nominal voltages v0, RK4 under zero-order hold. The published h0 is
+// rounded (residual dh/dt up to 7e-3 cm/s), so the equilibrium is computed here in closed form.
+// Constraints and weights are harness choices: 0.5 <= h_i <= h_max cm, 0 <= v <= 2 v0, Q = I, R = 0.01 I.
+#include <array>
+#include <cmath>
+
+#include "systems/autodiff_system.hpp"
+#include "systems/models.hpp"
+
+namespace tcbench::detail {
+namespace {
+
+struct TankConstants {
+  std::array<double, 4> area{28.0, 32.0, 28.0, 32.0};        // A_i, cm^2
+  std::array<double, 4> outlet{0.071, 0.057, 0.071, 0.057};  // a_i, cm^2
+  double g = 981.0;                                          // cm/s^2
+  double k1 = 3.33, k2 = 3.35;                               // cm^3/(V s)
+  double gamma1 = 0.7, gamma2 = 0.6;
+};
+
+std::array<double, 4> equilibrium(const TankConstants& c, double v1, double v2) {
+  // Steady state: outflow a_i sqrt(2 g h_i) equals inflow, solved from the lower tanks upward.
+  const double q3 = (1.0 - c.gamma2) * c.k2 * v2;
+  const double q4 = (1.0 - c.gamma1) * c.k1 * v1;
+  const double q1 = q3 + c.gamma1 * c.k1 * v1;
+  const double q2 = q4 + c.gamma2 * c.k2 * v2;
+  auto level = [&](double q, double a) { return (q / a) * (q / a) / (2.0 * c.g); };
+  return {level(q1, c.outlet[0]), level(q2, c.outlet[1]), level(q3, c.outlet[2]), level(q4, c.outlet[3])};
+}
+
+Box level_box(const std::array<double, 4>& heq, double h_min, double h_max) {
+  Box box{Vector(4), Vector(4)};
+  for (int i = 0; i < 4; ++i) {
+    box.lower(i) = h_min - heq[static_cast<std::size_t>(i)];
+    box.upper(i) = h_max - heq[static_cast<std::size_t>(i)];
+  }
+  return box;
+}
+
+class QuadrupleTank final : public AutoDiffSystem<QuadrupleTank, 4, 2> {
+ public:
+  QuadrupleTank(double dt, int substeps, double v0, double h_min, double h_max)
+      : AutoDiffSystem(4, 2, level_box(equilibrium(TankConstants{}, v0, v0), h_min, h_max),
+                       Box::uniform(2, -v0, v0),
+                       {{"dt", dt},
+                        {"substeps", static_cast<double>(substeps)},
+                        {"v0", v0},
+                        {"h_min", h_min},
+                        {"h_max", h_max}}),
+        heq_(equilibrium(c_, v0, v0)),
+        v0_(v0),
+        h_(dt / substeps),
+        substeps_(substeps) {}
+
+  [[nodiscard]] std::string name() const override { return "quadruple-tank"; }
+
+  template <class T>
+  void dynamics(const Eigen::Matrix<T, 4, 1>& x, const Eigen::Matrix<T, 2, 1>& u,
+                Eigen::Matrix<T, 4, 1>& out) const {
+    using std::sqrt;
+    auto rhs = [&](const Eigen::Matrix<T, 4, 1>& s, const Eigen::Matrix<T, 2, 1>& v) {
+      std::array<T, 4> flow;  // a_i sqrt(2 g h_i) / A_i  (per unit area of the receiving tank below)
+      for (int i = 0; i < 4; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        flow[k] = T(c_.outlet[k]) * sqrt(T(2.0 * c_.g) * (s(i) + T(heq_[k])));
+      }
+      const T v1 = v(0) + T(v0_), v2 = v(1) + T(v0_);
+      Eigen::Matrix<T, 4, 1> d;
+      d(0) = (-flow[0] + flow[2] + T(c_.gamma1 * c_.k1) * v1) / T(c_.area[0]);
+      d(1) = (-flow[1] + flow[3] + T(c_.gamma2 * c_.k2) * v2) / T(c_.area[1]);
+      d(2) = (-flow[2] + T((1.0 - c_.gamma2) * c_.k2) * v2) / T(c_.area[2]);
+      d(3) = (-flow[3] + T((1.0 - c_.gamma1) * c_.k1) * v1) / T(c_.area[3]);
+      return d;
+    };
+    out = x;
+    for (int i = 0; i < substeps_; ++i) out = rk4_step(rhs, out, u, h_);
+  }
+
+ private:
+  TankConstants c_;
+  std::array<double, 4> heq_;
+  double v0_;
+  double h_;
+  int substeps_;
+};
+
+}  // namespace
+
+Problem make_quadruple_tank(const ResolvedParameters& p) {
+  auto system = std::make_shared<QuadrupleTank>(p.at("dt"), static_cast<int>(p.at("substeps")), p.at("v0"),
+                                                p.at("h_min"), p.at("h_max"));
+  return Problem{system, StageCost(p.at("q") * Matrix::Identity(4, 4), p.at("r") * Matrix::Identity(2, 2))};
+}
+
+}  // namespace tcbench::detail

@@ -1,0 +1,45 @@
+#include "cli_common.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
+namespace tcbench::cli {
+
+Vector parse_vector(const std::string& text, const std::string& flag) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    std::string item = text.substr(start, end - start);
+    // Trim spaces so that "0.4, -0.4" works when quoted.
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    double v = 0.0;
+    auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || ptr != item.data() + item.size()) {
+      throw UsageError(fmt::format(
+          "{}: '{}' is not a number (expected comma-separated numbers, e.g. 0.4,-0.4,0,0)", flag, item));
+    }
+    if (!std::isfinite(v)) throw UsageError(fmt::format("{}: entries must be finite, got '{}'", flag, item));
+    values.push_back(v);
+    if (end == text.size()) break;
+    start = end + 1;
+  }
+  return Eigen::Map<Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag) {
+  StrategyOptions out;
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError(fmt::format("{}: expected key=value, got '{}'", flag, item));
+    }
+    out[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return out;
+}
+
+}  // namespace tcbench::cli

@@ -1,0 +1,36 @@
+#pragma once
+// Shared pieces of the tcbench command-line verbs: usage errors, argument parsing helpers.
+
+#include <CLI/CLI.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tcbench/linalg.hpp"
+#include "tcbench/terminal/strategy.hpp"
+
+namespace tcbench::cli {
+
+/// A mistake in the command line: printed as "tcbench: message", exit status 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+/// Parses "a,b,c" into a vector; throws UsageError naming `flag` on a malformed or non-finite entry.
+Vector parse_vector(const std::string& text, const std::string& flag);
+
+/// Parses repeated "key=value" into strategy options.
+StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag);
+
+/// Registration of each verb: adds its subcommand and returns the function that runs it.
+using Runner = std::function<int()>;
+Runner add_list_command(CLI::App& app);
+Runner add_simulate_command(CLI::App& app);
+
+}  // namespace tcbench::cli

@@ -1,0 +1,145 @@
+// tcbench simulate: one closed loop from one initial state, with its reference cost V_inf.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "tcbench/closed_loop.hpp"
+#include "tcbench/error.hpp"
+#include "tcbench/ocp/ipopt_solver.hpp"
+#include "tcbench/reference.hpp"
+#include "tcbench/systems/catalog.hpp"
+
+namespace tcbench::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string system;
+  std::string terminal;
+  int horizon = 0;
+  std::string x0;
+  int steps = 150;
+  bool json = false;
+  double convergence_tol = 1e-3;
+  int reference_horizon = 300;
+  bool no_warm_start = false;
+  std::vector<std::string> strategy_options;
+  std::vector<std::string> system_parameters;
+};
+
+std::vector<double> to_std(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+
+int run_simulate(const SimulateArgs& a) {
+  ParameterOverrides overrides;
+  for (const auto& [k, v] : parse_key_values(a.system_parameters, "--param")) {
+    overrides[k] = parse_vector(v, "--param " + k)(0);
+  }
+  const Problem problem = make_problem(a.system, overrides);
+  const auto strategy = make_strategy(a.terminal, parse_key_values(a.strategy_options, "--set"));
+  if (a.horizon < 1) throw UsageError(fmt::format("--horizon must be >= 1, got {}", a.horizon));
+  if (a.steps < 1) throw UsageError(fmt::format("--steps must be >= 1, got {}", a.steps));
+  if (a.reference_horizon < 1) {
+    throw UsageError(fmt::format("--reference-horizon must be >= 1, got {}", a.reference_horizon));
+  }
+  const Vector x0 = parse_vector(a.x0, "--x0");
+  if (x0.size() != problem.nx()) {
+    throw UsageError(
+        fmt::format("--x0 has {} entries, system '{}' has {} states", x0.size(), a.system, problem.nx()));
+  }
+  const Box& X = problem.system->state_box();
+  if (!X.contains(x0)) {
+    throw UsageError(fmt::format("--x0 [{}] is outside the state box X = [{}] x [{}]",
+                                 fmt::join(to_std(x0), ","), fmt::join(to_std(X.lower), ","),
+                                 fmt::join(to_std(X.upper), ",")));
+  }
+  ClosedLoopSettings loop;
+  loop.steps = a.steps;
+  loop.convergence_tol = a.convergence_tol;
+  loop.warm_start = !a.no_warm_start;
+  if (auto msg = loop.validate()) throw UsageError(*msg);
+
+  const TrainedTerminal trained = strategy->train(problem);
+  IpoptOcpSolver solver;
+  const ClosedLoopResult r = simulate_closed_loop(problem, *trained.cost, solver, x0, a.horizon, loop);
+  IpoptOcpSolver reference_solver;
+  ReferenceSettings ref_settings;
+  ref_settings.horizon = a.reference_horizon;
+  const ReferenceResult ref = infinite_horizon_cost(problem, reference_solver, x0, ref_settings);
+  const SolveTimeSummary times = summarize_solves(r.steps);
+  const bool ref_ok = is_usable(ref.status);
+  const double cost_ratio = ref_ok && ref.v_inf > 0 ? r.closed_loop_cost / ref.v_inf : std::nan("");
+
+  if (a.json) {
+    nlohmann::json j;
+    j["system"] = a.system;
+    j["terminal"] = a.terminal;
+    j["horizon"] = a.horizon;
+    j["steps"] = a.steps;
+    j["x0"] = to_std(x0);
+    j["closed_loop_cost"] = r.closed_loop_cost;
+    j["v_inf"] = ref_ok ? nlohmann::json(ref.v_inf) : nlohmann::json(nullptr);
+    j["v_inf_status"] = std::string(to_string(ref.status));
+    j["cost_ratio"] = std::isfinite(cost_ratio) ? nlohmann::json(cost_ratio) : nlohmann::json(nullptr);
+    j["converged"] = r.converged;
+    j["status"] = std::string(to_string(r.status));
+    j["first_converged_step"] =
+        r.first_converged_step >= 0 ? nlohmann::json(r.first_converged_step) : nlohmann::json(nullptr);
+    j["final_state_norm"] = r.final_state_norm;
+    j["max_constraint_violation"] = r.max_constraint_violation;
+    j["solver_failures"] = r.solver_failures;
+    j["solve_time_median_s"] = times.wall_median_s;
+    j["solve_time_p95_s"] = times.wall_p95_s;
+    j["solve_cpu_median_s"] = times.cpu_median_s;
+    j["ipopt_iterations_median"] = times.iterations_median;
+    j["offline_time_s"] = trained.offline_time_s;
+    j["convergence_tol"] = a.convergence_tol;
+    j["reference_horizon"] = a.reference_horizon;
+    j["warm_start"] = loop.warm_start;
+    fmt::print("{}\n", j.dump(2));
+  } else {
+    fmt::print("{} with terminal '{}' at N = {} from x0 = [{}], {} steps\n", a.system, a.terminal, a.horizon,
+               fmt::join(to_std(x0), ", "), a.steps);
+    fmt::print("  status            {}{}\n", to_string(r.status), r.converged ? " (converged)" : "");
+    fmt::print("  closed-loop cost  {:.6f}\n", r.closed_loop_cost);
+    if (ref_ok) {
+      fmt::print("  V_inf (N={})     {:.6f}\n", a.reference_horizon, ref.v_inf);
+      fmt::print("  cost ratio        {:.6f}\n", cost_ratio);
+    } else {
+      fmt::print("  V_inf             unavailable (reference solve: {})\n", to_string(ref.status));
+    }
+    fmt::print("  first ||x||<{:g}   {}\n", a.convergence_tol,
+               r.first_converged_step >= 0 ? fmt::format("step {}", r.first_converged_step) : "never");
+    fmt::print("  final ||x||       {:.3e}\n", r.final_state_norm);
+    fmt::print("  max violation     {:.3e}\n", r.max_constraint_violation);
+    fmt::print("  solver failures   {}\n", r.solver_failures);
+    fmt::print(
+        "  solve time        median {:.3f} ms, p95 {:.3f} ms (wall); median {:.3f} ms CPU; {} iterations "
+        "median\n",
+        1e3 * times.wall_median_s, 1e3 * times.wall_p95_s, 1e3 * times.cpu_median_s, times.iterations_median);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  auto* cmd = app.add_subcommand("simulate", "Run one receding-horizon closed loop and compare with V_inf");
+  cmd->add_option("--system", args->system, "System name (see 'tcbench list')")->required();
+  cmd->add_option("--terminal", args->terminal, "Terminal-cost strategy (see 'tcbench list')")->required();
+  cmd->add_option("--horizon,-N", args->horizon, "Prediction horizon N >= 1")->required();
+  cmd->add_option("--x0", args->x0, "Initial state, comma-separated, inside X")->required();
+  cmd->add_option("--steps,-K", args->steps, "Closed-loop steps")->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->add_option("--convergence-tol", args->convergence_tol, "Converged once ||x|| < this")
+      ->capture_default_str();
+  cmd->add_option("--reference-horizon", args->reference_horizon, "Horizon of the V_inf solve")
+      ->capture_default_str();
+  cmd->add_flag("--no-warm-start", args->no_warm_start, "Solve every step from a cold start");
+  cmd->add_option("--set", args->strategy_options, "Strategy option key=value (repeatable)");
+  cmd->add_option("--param", args->system_parameters, "System parameter key=value (repeatable)");
+  return [args] { return run_simulate(*args); };
+}
+
+}  // namespace tcbench::cli

@@ -1,0 +1,47 @@
+// tcbench: benchmarks terminal-cost strategies for nonlinear MPC. One file per verb; this file only
+// dispatches and turns errors into exit codes (0 ok, 1 failure, 2 usage or input error).
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "tcbench/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace tcbench::cli;
+  CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", "tcbench"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tcbench 0.1.0");
+  const std::vector<std::pair<std::string, Runner>> verbs = {
+      {"list", add_list_command(app)},
+      {"simulate", add_simulate_command(app)},
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    return kExitUsage;
+  }
+  try {
+    for (const auto& [name, run] : verbs) {
+      if (app.got_subcommand(name)) return run();
+    }
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    return kExitUsage;
+  } catch (const tcbench::Error& e) {
+    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tcbench: internal error: %s\n", e.what());
+    return kExitFailure;
+  }
+  return kExitUsage;
+}
