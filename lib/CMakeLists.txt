@@ -1,24 +1,6 @@
-add_library(tcbench_core STATIC
-  src/box.cpp
-  src/stage_cost.cpp
-  src/lqr.cpp
-  src/stopwatch.cpp
-  src/closed_loop.cpp
-  src/reference.cpp
-  src/systems/catalog.cpp
-  src/systems/linear.cpp
-  src/systems/orbital.cpp
-  src/systems/chen_allgower.cpp
-  src/systems/nevistic_primbs.cpp
-  src/systems/quadruple_tank.cpp
-  src/ocp/solve_status.cpp
-  src/ocp/ipopt_solver.cpp
-  src/ocp/mumps_lock.cpp
-  src/terminal/certificate.cpp
-  src/terminal/option_reader.cpp
-  src/terminal/basic_strategies.cpp
-  src/terminal/strategy_registry.cpp
-)
+# Every .cpp under src/ belongs to the core library (one concept per header/source pair).
+file(GLOB_RECURSE TCBENCH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(tcbench_core STATIC ${TCBENCH_CORE_SOURCES})
 add_library(tcbench::core ALIAS tcbench_core)
 target_include_directories(tcbench_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -26,5 +8,6 @@ target_include_directories(tcbench_core
 target_link_libraries(tcbench_core
   PUBLIC Eigen3::Eigen fmt::fmt TBB::tbb
   PRIVATE PkgConfig::IPOPT ${CMAKE_DL_LIBS} tcbench_warnings)
-# dmumps_c (mumps_lock.cpp) must be exported from the final executable so that libipopt binds to it.
+# dmumps_c (src/ocp/mumps_lock.cpp) must be exported from the final executable so that libipopt's
+# import of dmumps_c binds to it (see tcbench/ocp/mumps_lock.hpp).
 target_link_options(tcbench_core INTERFACE -Wl,--export-dynamic-symbol=dmumps_c)

@@ -1,8 +1,5 @@
-add_executable(tcbench
-  tcbench/main.cpp
-  tcbench/cli_common.cpp
-  tcbench/cmd_list.cpp
-  tcbench/cmd_simulate.cpp
-)
+# The tcbench CLI: main.cpp dispatches, one cmd_<verb>.cpp per verb.
+file(GLOB TCBENCH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tcbench/*.cpp)
+add_executable(tcbench ${TCBENCH_CLI_SOURCES})
 target_include_directories(tcbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tcbench PRIVATE tcbench::core CLI11::CLI11 nlohmann_json::nlohmann_json tcbench_warnings)
