@@ -26,6 +26,7 @@ struct SimulateArgs {
   bool no_warm_start = false;
   std::vector<std::string> strategy_options;
   std::vector<std::string> system_parameters;
+  std::vector<std::string> ipopt_options;
 };
 
 std::vector<double> to_std(const Vector& v) { return {v.data(), v.data() + v.size()}; }
@@ -60,7 +61,10 @@ int run_simulate(const SimulateArgs& a) {
   if (auto msg = loop.validate()) throw UsageError(*msg);
 
   const TrainedTerminal trained = strategy->train(problem);
-  IpoptOcpSolver solver;
+  SolverSettings solver_settings;
+  for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt"))
+    solver_settings.ipopt_options[k] = v;
+  IpoptOcpSolver solver(solver_settings);
   const ClosedLoopResult r = simulate_closed_loop(problem, *trained.cost, solver, x0, a.horizon, loop);
   IpoptOcpSolver reference_solver;
   ReferenceSettings ref_settings;
@@ -138,6 +142,8 @@ Runner add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-warm-start", args->no_warm_start, "Solve every step from a cold start");
   cmd->add_option("--set", args->strategy_options, "Strategy option key=value (repeatable)");
+  cmd->add_option("--ipopt", args->ipopt_options,
+                  "Ipopt option key=value for the closed-loop solves (repeatable)");
   cmd->add_option("--param", args->system_parameters, "System parameter key=value (repeatable)");
   return [args] { return run_simulate(*args); };
 }

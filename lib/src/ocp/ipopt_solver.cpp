@@ -6,6 +6,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -304,6 +305,8 @@ std::optional<std::string> SolverSettings::validate() const {
     return fmt::format("print_level must be in 0..12, got {}", print_level);
   if (!(warm_start_mu_init > 0.0))
     return fmt::format("warm_start_mu_init must be positive, got {}", warm_start_mu_init);
+  if (min_refinement_steps < 0)
+    return fmt::format("min_refinement_steps must be >= 0, got {}", min_refinement_steps);
   if (!(warm_start_bound_push > 0.0)) {
     return fmt::format("warm_start_bound_push must be positive, got {}", warm_start_bound_push);
   }
@@ -327,6 +330,30 @@ struct IpoptOcpSolver::Impl {
     opt->SetIntegerValue("print_level", settings.print_level);
     opt->SetStringValue("sb", "yes");
     opt->SetStringValue("hessian_approximation", "exact");
+    opt->SetIntegerValue("min_refinement_steps", settings.min_refinement_steps);
+    if (!settings.mumps_scaling) {
+      opt->SetIntegerValue("mumps_scaling", 0);
+      opt->SetIntegerValue("mumps_permuting_scaling", 0);
+    }
+    apply_user_options();
+  }
+
+  void apply_user_options() {
+    for (const auto& [key, value] : settings.ipopt_options) set_typed_option(key, value);
+  }
+
+  void set_typed_option(const std::string& key, const std::string& value) {
+    auto opt = app->Options();
+    int i = 0;
+    double d = 0.0;
+    const char* end = value.data() + value.size();
+    if (auto [p, ec] = std::from_chars(value.data(), end, i); ec == std::errc() && p == end) {
+      opt->SetIntegerValue(key, i);
+    } else if (auto [q, ec2] = std::from_chars(value.data(), end, d); ec2 == std::errc() && q == end) {
+      opt->SetNumericValue(key, d);
+    } else {
+      opt->SetStringValue(key, value);
+    }
   }
 };
 
@@ -383,6 +410,7 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
   }
   const bool reuse = s.settings.reuse_structure && s.structure_ready;
   opt->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
+  s.apply_user_options();
 
   const MumpsLockStats lock_before = mumps_lock_stats_thread();
   const Stopwatch watch;

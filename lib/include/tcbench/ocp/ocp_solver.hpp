@@ -8,6 +8,7 @@
 /// by direct multiple shooting (states and inputs are both decision variables and the dynamics are
 /// equality constraints). An OcpSolver owns mutable workspace: use one per thread.
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -49,11 +50,21 @@ struct SolverSettings {
   std::string mu_strategy = "monotone";
   int print_level = 0;  ///< Ipopt's console output, 0 = silent
   /// Warm start: initial barrier parameter and bound pushes used when a warm start is given.
-  double warm_start_mu_init = 1e-5;
+  double warm_start_mu_init = 1e-6;
   double warm_start_bound_push = 1e-6;
   /// Reuse Ipopt's problem structures and MUMPS's symbolic factorisation between solves of the same
   /// (problem, horizon).
   bool reuse_structure = true;
+  /// Iterative-refinement steps Ipopt always performs per linear solve. Ipopt's default is 1; 0 lets
+  /// it refine only when the residual test asks for it, which saves one MUMPS solve per iteration.
+  int min_refinement_steps = 0;
+  /// MUMPS's scaling (Ipopt's mumps_scaling/mumps_permuting_scaling). Off by default: the MPC KKT
+  /// systems here are well scaled, and computing the scaling is a sizeable share of each factorisation.
+  bool mumps_scaling = false;
+  /// Any further Ipopt option by name (value parsed as integer, then number, else string), applied
+  /// last (after the per-solve warm-start options), e.g. {"min_refinement_steps", "0"}. Unknown names surface
+  /// as SolveStatus::kInvalidOption.
+  std::map<std::string, std::string> ipopt_options;
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
