@@ -68,7 +68,10 @@ ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost
     if (r.first_converged_step < 0 && norm < settings.convergence_tol) r.first_converged_step = k;
 
     OcpSolution sol = solver.solve(problem, terminal, xk, horizon, have_warm ? &warm : nullptr);
-    StepRecord rec{sol.status, sol.iterations, sol.wall_time_s, sol.cpu_time_s, sol.mumps_wait_s, false};
+    StepRecord rec{sol.status,     is_usable(sol.status) ? sol.objective : 0.0,
+                   sol.iterations, sol.wall_time_s,
+                   sol.cpu_time_s, sol.mumps_wait_s,
+                   false};
     Vector uk(nu);
     if (is_usable(sol.status)) {
       uk = sol.u.col(0);

@@ -24,8 +24,8 @@ struct ClosedLoopSettings {
   double convergence_tol = 1e-3;
   bool warm_start = true;
   FailurePolicy on_failure = FailurePolicy::kShiftedPlan;
-  /// Stop early once the state norm has stayed below this for the rest of the steps? Never: the loop
-  /// always runs `steps` steps unless it stops on failure, so costs are comparable across strategies.
+  // The loop always runs `steps` steps unless it stops on failure, so that closed-loop costs are
+  // comparable across strategies and horizons.
 
   [[nodiscard]] std::optional<std::string> validate() const;
 };
@@ -42,6 +42,7 @@ std::string_view to_string(ClosedLoopStatus status);
 
 struct StepRecord {
   SolveStatus status = SolveStatus::kInvalidInput;
+  double objective = 0.0;  ///< optimal value V_N(x(k)) of the step's OCP (0 when the solve failed)
   int iterations = 0;
   double wall_time_s = 0.0;
   double cpu_time_s = 0.0;

@@ -408,7 +408,11 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
     opt->SetStringValue("warm_start_init_point", "no");
     opt->SetNumericValue("mu_init", 0.1);
   }
-  const bool reuse = s.settings.reuse_structure && s.structure_ready;
+  // Reuse Ipopt's structures only within a warm-started sequence (a closed loop). A cold solve always
+  // starts from fresh structures: MUMPS keeps state such as a raised pivot tolerance in its symbolic
+  // data, so reusing across unrelated solves would make results depend on what this thread solved
+  // before, and sweeps would differ between thread counts (seen: 2e-9 in u on 1 of 200 solves).
+  const bool reuse = s.settings.reuse_structure && s.structure_ready && warm_start != nullptr;
   opt->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
   s.apply_user_options();
 

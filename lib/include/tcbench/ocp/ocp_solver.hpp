@@ -52,8 +52,9 @@ struct SolverSettings {
   /// Warm start: initial barrier parameter and bound pushes used when a warm start is given.
   double warm_start_mu_init = 1e-6;
   double warm_start_bound_push = 1e-6;
-  /// Reuse Ipopt's problem structures and MUMPS's symbolic factorisation between solves of the same
-  /// (problem, horizon).
+  /// Reuse Ipopt's problem structures and MUMPS's symbolic factorisation between warm-started solves
+  /// of the same shape (consecutive closed-loop steps). Cold solves always start fresh, so that a
+  /// solve's result never depends on what the solver object solved before it.
   bool reuse_structure = true;
   /// Iterative-refinement steps Ipopt always performs per linear solve. Ipopt's default is 1; 0 lets
   /// it refine only when the residual test asks for it, which saves one MUMPS solve per iteration.
