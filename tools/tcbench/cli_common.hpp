@@ -32,5 +32,6 @@ StrategyOptions parse_key_values(const std::vector<std::string>& items, const st
 using Runner = std::function<int()>;
 Runner add_list_command(CLI::App& app);
 Runner add_simulate_command(CLI::App& app);
+Runner add_horizon_command(CLI::App& app);
 
 }  // namespace tcbench::cli
