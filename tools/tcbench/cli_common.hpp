@@ -33,5 +33,6 @@ using Runner = std::function<int()>;
 Runner add_list_command(CLI::App& app);
 Runner add_simulate_command(CLI::App& app);
 Runner add_horizon_command(CLI::App& app);
+Runner add_train_command(CLI::App& app);
 
 }  // namespace tcbench::cli

@@ -1,0 +1,83 @@
+// tcbench train: trains one strategy offline on one problem and prints its certificate.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "tcbench/systems/catalog.hpp"
+
+namespace tcbench::cli {
+namespace {
+
+struct TrainArgs {
+  std::string system;
+  std::string terminal;
+  bool json = false;
+  std::vector<std::string> strategy_options;
+  std::vector<std::string> system_parameters;
+};
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+int run_train(const TrainArgs& a) {
+  ParameterOverrides overrides;
+  for (const auto& [k, v] : parse_key_values(a.system_parameters, "--param")) {
+    overrides[k] = parse_vector(v, "--param " + k)(0);
+  }
+  const Problem problem = make_problem(a.system, overrides);
+  const auto strategy = make_strategy(a.terminal, parse_key_values(a.strategy_options, "--set"));
+  const TrainedTerminal t = strategy->train(problem);
+  const Certificate& c = t.certificate;
+  if (a.json) {
+    nlohmann::json j;
+    j["system"] = a.system;
+    j["terminal"] = a.terminal;
+    for (const auto& k : c.constants) j[k.name] = number_or_null(k.value);
+    j["horizon"] = c.horizon ? nlohmann::json(*c.horizon) : nlohmann::json(nullptr);
+    j["horizon_source"] = c.horizon_source;
+    j["offline_time_s"] = t.offline_time_s;
+    j["offline_cpu_s"] = t.offline_cpu_s;
+    j["checks_passed"] = c.checks_passed();
+    nlohmann::json constants = nlohmann::json::array();
+    for (const auto& k : c.constants)
+      constants.push_back({{"name", k.name}, {"value", number_or_null(k.value)}, {"how", k.how}});
+    j["constants"] = constants;
+    nlohmann::json checks = nlohmann::json::array();
+    for (const auto& s : c.checks) {
+      checks.push_back({{"name", s.name},
+                        {"passed", s.passed},
+                        {"worst_margin", number_or_null(s.worst_margin)},
+                        {"detail", s.detail}});
+    }
+    j["checks"] = checks;
+    fmt::print("{}\n", j.dump(2));
+    return kExitOk;
+  }
+  fmt::print("certificate of '{}' on '{}' (offline {:.3f} s)\n", a.terminal, a.system, t.offline_time_s);
+  for (const auto& k : c.constants) fmt::print("  {:<22} {:<14.6g} {}\n", k.name, k.value, k.how);
+  fmt::print("  {:<22} {:<14} {}\n", "horizon", c.horizon ? std::to_string(*c.horizon) : "none",
+             c.horizon_source);
+  for (const auto& s : c.checks) {
+    fmt::print("  check {:<36} {} (worst margin {:.3g}) {}\n", s.name, s.passed ? "pass" : "FAIL",
+               s.worst_margin, s.detail);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_train_command(CLI::App& app) {
+  auto args = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand("train", "Train a terminal-cost strategy offline and print its certificate");
+  cmd->add_option("--system", args->system, "System name (see 'tcbench list')")->required();
+  cmd->add_option("--terminal", args->terminal, "Terminal-cost strategy (see 'tcbench list')")->required();
+  cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->add_option("--set", args->strategy_options, "Strategy option key=value (repeatable)");
+  cmd->add_option("--param", args->system_parameters, "System parameter key=value (repeatable)");
+  return [args] { return run_train(*args); };
+}
+
+}  // namespace tcbench::cli
