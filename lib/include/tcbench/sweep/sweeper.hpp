@@ -1,0 +1,79 @@
+#pragma once
+/// \file sweep/sweeper.hpp
+/// Runs the scenarios of a suite in parallel (oneTBB) and streams one results.csv row per finished
+/// scenario (docs/metrics.md), then writes certificates.csv, horizons.csv, environment.json, the
+/// suite echo and the curve tables. Library code: progress goes to a SweepObserver, never to a terminal.
+///
+/// Guarantees: every finished scenario's row is flushed to results.csv before the next one starts
+/// on that thread; a stop request (e.g. SIGINT) lets in-flight scenarios finish and starts no new
+/// ones; `resume` skips every scenario whose id is already in results.csv. Results do not depend on
+/// the number of threads (timing columns aside): each scenario owns its solver history, and the
+/// final results.csv is rewritten in expansion order once the sweep completes.
+
+#include <atomic>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "tcbench/sweep/scenario.hpp"
+#include "tcbench/sweep/suite.hpp"
+
+namespace tcbench {
+
+struct SweepOptions {
+  std::string out_dir;
+  int jobs = 0;  ///< worker threads; 0 = all hardware threads
+  /// Deterministic slice K/N (0-based index here): scenarios with fnv1a64(id) % count == index.
+  int shard_index = 0;
+  int shard_count = 1;
+  bool resume = false;
+  /// Timing mode: one worker thread, every closed loop repeated `timing_repeats` times and the
+  /// per-scenario median solve times taken over the repeats (results are identical across repeats).
+  bool timing = false;
+  int timing_repeats = 3;
+  bool write_trajectories = true;
+  /// Checked before each scenario starts; set it (from a signal handler) to stop cleanly.
+  const std::atomic<bool>* stop = nullptr;
+  /// Source tree for the environment manifest's git commit (may be empty).
+  std::string source_dir;
+  /// Text of the suite file, copied to DIR/suite.toml.
+  std::string suite_text;
+};
+
+/// Progress events, called from worker threads (implementations must be thread-safe).
+class SweepObserver {
+ public:
+  virtual ~SweepObserver() = default;
+  virtual void on_training(const std::string& /*system*/, const std::string& /*terminal*/) {}
+  virtual void on_start(std::size_t /*to_run*/, std::size_t /*skipped*/) {}
+  virtual void on_scenario_done(std::size_t /*done*/, std::size_t /*to_run*/, const std::string& /*status*/) {}
+};
+
+struct SweepSummary {
+  std::size_t in_shard = 0;  ///< scenarios of this shard
+  std::size_t skipped = 0;   ///< already in results.csv (resume)
+  std::size_t run = 0;       ///< run now
+  std::size_t converged = 0; ///< among those run now
+  std::size_t errors = 0;    ///< rows with status "error" among those run now
+  bool interrupted = false;
+  double wall_s = 0.0;
+  int threads = 1;
+  std::string timing_mode;  ///< "parallel-throughput" or "serial-timing"
+};
+
+/// Throws tcbench::Error when DIR cannot be created or written, or when it already holds results and
+/// `resume` is false (nothing is touched then).
+SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios, const SweepOptions& options,
+                       SweepObserver* observer = nullptr);
+
+/// Writes certificates-independent summaries from DIR/results.csv: horizons.csv (empirical minimal
+/// horizons, with the theoretical ones taken from DIR/certificates.csv). Used by run_sweep and merge.
+void write_horizons_csv(const std::string& dir);
+
+/// Column names of results.csv for a suite whose largest state dimension is `max_nx`.
+std::vector<std::string> results_header(int max_nx);
+
+/// Selects the scenarios of shard `index` of `count`.
+std::vector<Scenario> select_shard(const std::vector<Scenario>& scenarios, int index, int count);
+
+}  // namespace tcbench
