@@ -28,7 +28,10 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(tcbench_warnings INTERFACE)
 target_compile_options(tcbench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                                                  $<$<BOOL:${TCBENCH_WERROR}>:-Werror>)
+                                                  $<$<BOOL:${TCBENCH_WERROR}>:-Werror>
+                                                  # GCC 12 reports -Wrestrict false positives inside
+                                                  # libstdc++'s std::string at -O2 (GCC bug 105329).
+                                                  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(TCBENCH_SANITIZE)
   target_compile_options(tcbench_warnings INTERFACE -fsanitize=${TCBENCH_SANITIZE} -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=all)

@@ -13,10 +13,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "tcbench 0.1.0");
   const std::vector<std::pair<std::string, Runner>> verbs = {
-      {"list", add_list_command(app)},
-      {"simulate", add_simulate_command(app)},
-      {"horizon", add_horizon_command(app)},
-      {"train", add_train_command(app)},
+      {"list", add_list_command(app)},       {"simulate", add_simulate_command(app)},
+      {"horizon", add_horizon_command(app)}, {"train", add_train_command(app)},
+      {"run", add_run_command(app)},
   };
 
   try {

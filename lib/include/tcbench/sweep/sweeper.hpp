@@ -34,8 +34,9 @@ struct SweepOptions {
   bool write_trajectories = true;
   /// Checked before each scenario starts; set it (from a signal handler) to stop cleanly.
   const std::atomic<bool>* stop = nullptr;
-  /// Source tree for the environment manifest's git commit (may be empty).
+  /// Source tree for the environment manifest's git commit, and the build type (may be empty).
   std::string source_dir;
+  std::string build_type;
   /// Text of the suite file, copied to DIR/suite.toml.
   std::string suite_text;
 };
@@ -46,15 +47,16 @@ class SweepObserver {
   virtual ~SweepObserver() = default;
   virtual void on_training(const std::string& /*system*/, const std::string& /*terminal*/) {}
   virtual void on_start(std::size_t /*to_run*/, std::size_t /*skipped*/) {}
-  virtual void on_scenario_done(std::size_t /*done*/, std::size_t /*to_run*/, const std::string& /*status*/) {}
+  virtual void on_scenario_done(std::size_t /*done*/, std::size_t /*to_run*/, const std::string& /*status*/) {
+  }
 };
 
 struct SweepSummary {
-  std::size_t in_shard = 0;  ///< scenarios of this shard
-  std::size_t skipped = 0;   ///< already in results.csv (resume)
-  std::size_t run = 0;       ///< run now
-  std::size_t converged = 0; ///< among those run now
-  std::size_t errors = 0;    ///< rows with status "error" among those run now
+  std::size_t in_shard = 0;   ///< scenarios of this shard
+  std::size_t skipped = 0;    ///< already in results.csv (resume)
+  std::size_t run = 0;        ///< run now
+  std::size_t converged = 0;  ///< among those run now
+  std::size_t errors = 0;     ///< rows with status "error" among those run now
   bool interrupted = false;
   double wall_s = 0.0;
   int threads = 1;
@@ -63,8 +65,8 @@ struct SweepSummary {
 
 /// Throws tcbench::Error when DIR cannot be created or written, or when it already holds results and
 /// `resume` is false (nothing is touched then).
-SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios, const SweepOptions& options,
-                       SweepObserver* observer = nullptr);
+SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios,
+                       const SweepOptions& options, SweepObserver* observer = nullptr);
 
 /// Writes certificates-independent summaries from DIR/results.csv: horizons.csv (empirical minimal
 /// horizons, with the theoretical ones taken from DIR/certificates.csv). Used by run_sweep and merge.

@@ -1,0 +1,88 @@
+#pragma once
+/// \file report/environment.hpp
+/// The environment manifest of a run (DIR/environment.json): where the numbers came from.
+///
+/// collect_environment() never fails: whatever cannot be found is left empty (or 0). Sources:
+///   * git_commit, git_dirty: `git -C SOURCE_DIR rev-parse HEAD` and
+///     `git -C SOURCE_DIR status --porcelain --untracked-files=no` (popen, stderr discarded).
+///     SOURCE_DIR is EnvironmentOptions::source_dir, else the compile definition TCBENCH_SOURCE_DIR
+///     of this file when the build sets one, else the directory of the running executable (a build
+///     directory inside the source tree, as with the CMake presets, finds the tree's commit).
+///   * compiler, compiler_version: the compiler of the library (__clang_* / __GNUC_* and __VERSION__).
+///   * build_type: EnvironmentOptions::build_type, else the compile definition TCBENCH_BUILD_TYPE,
+///     else "unknown". `optimized` (__OPTIMIZE__) and `assertions` (!NDEBUG) are always recorded,
+///     as compiled into the library.
+///   * eigen_version, tbb_version, fmt_version: the headers the library was compiled with
+///     (EIGEN_*_VERSION, TBB_VERSION_MAJOR/MINOR/PATCH plus the runtime TBB_runtime_version() when it
+///     differs, FMT_VERSION).
+///   * ipopt_version, mumps_version: see ipopt_version() and mumps_version().
+///   * cpu_model: the first "model name" of /proc/cpuinfo; hardware_threads:
+///     std::thread::hardware_concurrency(); os: uname() "SYSNAME RELEASE MACHINE"; os_release:
+///     PRETTY_NAME of /etc/os-release.
+///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode).
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace tcbench {
+
+struct Environment {
+  std::string git_commit;        ///< 40 hex digits, or empty when the source tree is not a git work tree
+  bool git_dirty = false;        ///< tracked files differ from git_commit (false when git_commit is empty)
+  std::string compiler;          ///< e.g. "gcc 12.2.0", "clang 14.0.6"
+  std::string compiler_version;  ///< the compiler's __VERSION__ string
+  std::string build_type;        ///< e.g. "Release", or "unknown"
+  bool optimized = false;        ///< the library was compiled with optimisation (__OPTIMIZE__)
+  bool assertions = false;       ///< the library was compiled without NDEBUG
+  std::string eigen_version;     ///< e.g. "3.4.0"
+  std::string tbb_version;       ///< e.g. "2021.8.0"
+  std::string fmt_version;       ///< e.g. "9.1.0"
+  std::string ipopt_version;     ///< see ipopt_version()
+  std::string mumps_version;     ///< see mumps_version()
+  std::string cpu_model;         ///< e.g. "AMD EPYC 7B13"
+  unsigned hardware_threads = 0;
+  std::string os;           ///< e.g. "Linux 6.1.0-18-amd64 x86_64"
+  std::string os_release;   ///< e.g. "Debian GNU/Linux 12 (bookworm)"
+  int threads = 0;          ///< worker threads of the run
+  std::string timing_mode;  ///< the sweeper's timing mode (free text, echoed in the report)
+
+  friend bool operator==(const Environment&, const Environment&) = default;
+};
+
+struct EnvironmentOptions {
+  std::string source_dir;  ///< where to ask git; empty: see the file comment
+  std::string build_type;  ///< CMAKE_BUILD_TYPE of the build; empty: see the file comment
+};
+
+/// Collects the manifest of this process. Never throws for anything it cannot find out.
+Environment collect_environment(int threads, std::string timing_mode, const EnvironmentOptions& options = {});
+
+/// The Ipopt version, chosen at run time because only lib/src/ocp/ipopt_solver.cpp may include Ipopt
+/// headers: the compile definition TCBENCH_IPOPT_VERSION of this library when the build sets one
+/// (e.g. from `pkg-config --modversion ipopt`), else `dpkg-query -W -f '${Version}'
+/// coinor-libipopt1v5` (the Debian package of the shared library actually loaded, e.g.
+/// "3.11.9-2.3+b1"), else `pkg-config --modversion ipopt`, else "".
+std::string ipopt_version();
+
+/// The MUMPS version: `dpkg-query -W -f '${Version}' libmumps-seq-5.5` (e.g. "5.5.1-1"), else the
+/// version in the soname of a libdmumps_seq library mapped into this process (/proc/self/maps,
+/// e.g. "5.5 (libdmumps_seq-5.5.so)"), else "".
+std::string mumps_version();
+
+/// nlohmann::json conversion (found by ADL: `nlohmann::json j = env;`, `j.get<Environment>()`).
+/// to_json writes every field under its member name. from_json ignores unknown keys and leaves
+/// missing ones at their defaults (manifests of older runs still load); a non-object or a key of
+/// the wrong type throws tcbench::Error naming the key.
+void to_json(nlohmann::json& j, const Environment& env);
+void from_json(const nlohmann::json& j, Environment& env);
+
+/// Writes to_json(env) as indented JSON (2 spaces, trailing newline). Throws Error when the file
+/// cannot be written.
+void write_environment_file(const std::string& path, const Environment& env);
+
+/// Reads a manifest written by write_environment_file. Throws Error "PATH: ..." when the file cannot
+/// be read, is not JSON, or fails from_json.
+Environment read_environment_file(const std::string& path);
+
+}  // namespace tcbench

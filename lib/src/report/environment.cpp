@@ -1,0 +1,314 @@
+#include "tcbench/report/environment.hpp"
+
+#include <fmt/format.h>
+#include <oneapi/tbb/version.h>
+#include <sys/utsname.h>
+#include <Eigen/Core>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <thread>
+#include <utility>
+
+#include "tcbench/error.hpp"
+
+namespace tcbench {
+namespace {
+
+std::string trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return std::string(s.substr(first, last - first + 1));
+}
+
+// POSIX shell single-quoting.
+std::string shell_quote(std::string_view s) {
+  std::string out = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out.push_back(c);
+    }
+  }
+  out.push_back('\'');
+  return out;
+}
+
+// Runs `command` with stdin from /dev/null and stderr discarded; its standard output when it exits
+// with status 0, nullopt otherwise (including when it cannot be started).
+std::optional<std::string> command_output(const std::string& command) {
+  const std::string full = command + " </dev/null 2>/dev/null";
+  FILE* pipe = popen(full.c_str(), "r");
+  if (pipe == nullptr) return std::nullopt;
+  std::string out;
+  std::array<char, 4096> buffer{};
+  std::size_t got = 0;
+  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), got);
+  const int status = pclose(pipe);
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return out;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Value of the first "KEY : value" line of a /proc/cpuinfo-like text.
+std::string colon_field(const std::string& text, std::string_view key) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    if (trim(std::string_view(line).substr(0, colon)) == key)
+      return trim(std::string_view(line).substr(colon + 1));
+  }
+  return {};
+}
+
+// PRETTY_NAME of an os-release text, unquoted.
+std::string os_release_name(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    constexpr std::string_view kKey = "PRETTY_NAME=";
+    if (line.rfind(kKey, 0) != 0) continue;
+    std::string v = trim(std::string_view(line).substr(kKey.size()));
+    if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
+      v = v.substr(1, v.size() - 2);
+    return v;
+  }
+  return {};
+}
+
+// Version of an installed Debian package, or "".
+std::string dpkg_version(const std::string& package) {
+  const auto out =
+      command_output("dpkg-query -W -f '${db:Status-Status} ${Version}' " + shell_quote(package));
+  if (!out) return {};
+  constexpr std::string_view kInstalled = "installed ";
+  if (out->rfind(kInstalled, 0) != 0) return {};
+  return trim(std::string_view(*out).substr(kInstalled.size()));
+}
+
+std::string default_source_dir() {
+#ifdef TCBENCH_SOURCE_DIR
+  return TCBENCH_SOURCE_DIR;
+#else
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return ".";
+  return exe.parent_path().string();
+#endif
+}
+
+std::string compiler_name() {
+#if defined(__clang__)
+  return fmt::format("clang {}.{}.{}", __clang_major__, __clang_minor__, __clang_patchlevel__);
+#elif defined(__GNUC__)
+  return fmt::format("gcc {}.{}.{}", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
+#else
+  return "unknown";
+#endif
+}
+
+std::string tbb_version_text() {
+  std::string header = fmt::format("{}.{}.{}", TBB_VERSION_MAJOR, TBB_VERSION_MINOR, TBB_VERSION_PATCH);
+  const char* runtime = TBB_runtime_version();
+  if (runtime != nullptr && header != runtime) header += fmt::format(" (runtime {})", runtime);
+  return header;
+}
+
+// --- JSON ------------------------------------------------------------------------------------
+
+void read_string(const nlohmann::json& j, const char* key, std::string& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  if (!it->is_string()) throw Error(fmt::format("'{}' must be a string", key));
+  out = it->get<std::string>();
+}
+
+void read_bool(const nlohmann::json& j, const char* key, bool& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  if (!it->is_boolean()) throw Error(fmt::format("'{}' must be true or false", key));
+  out = it->get<bool>();
+}
+
+template <typename Int>
+void read_int(const nlohmann::json& j, const char* key, Int& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  if (!it->is_number_integer()) throw Error(fmt::format("'{}' must be an integer", key));
+  const auto v = it->get<long long>();
+  if (v < 0 || v > 1'000'000'000) throw Error(fmt::format("'{}' must lie in [0, 1e9], got {}", key, v));
+  out = static_cast<Int>(v);
+}
+
+Environment parse_environment(const nlohmann::json& j) {
+  if (!j.is_object()) throw Error("an environment manifest must be a JSON object");
+  Environment e;
+  read_string(j, "git_commit", e.git_commit);
+  read_bool(j, "git_dirty", e.git_dirty);
+  read_string(j, "compiler", e.compiler);
+  read_string(j, "compiler_version", e.compiler_version);
+  read_string(j, "build_type", e.build_type);
+  read_bool(j, "optimized", e.optimized);
+  read_bool(j, "assertions", e.assertions);
+  read_string(j, "eigen_version", e.eigen_version);
+  read_string(j, "tbb_version", e.tbb_version);
+  read_string(j, "fmt_version", e.fmt_version);
+  read_string(j, "ipopt_version", e.ipopt_version);
+  read_string(j, "mumps_version", e.mumps_version);
+  read_string(j, "cpu_model", e.cpu_model);
+  read_int(j, "hardware_threads", e.hardware_threads);
+  read_string(j, "os", e.os);
+  read_string(j, "os_release", e.os_release);
+  read_int(j, "threads", e.threads);
+  read_string(j, "timing_mode", e.timing_mode);
+  return e;
+}
+
+}  // namespace
+
+std::string ipopt_version() {
+#ifdef TCBENCH_IPOPT_VERSION
+  return TCBENCH_IPOPT_VERSION;
+#else
+  if (std::string v = dpkg_version("coinor-libipopt1v5"); !v.empty()) return v;
+  if (const auto out = command_output("pkg-config --modversion ipopt")) return trim(*out);
+  return {};
+#endif
+}
+
+std::string mumps_version() {
+  if (std::string v = dpkg_version("libmumps-seq-5.5"); !v.empty()) return v;
+  std::istringstream maps(read_text("/proc/self/maps"));
+  std::string line;
+  constexpr std::string_view kPrefix = "libdmumps_seq-";
+  while (std::getline(maps, line)) {
+    const auto slash = line.rfind('/');
+    if (slash == std::string::npos) continue;
+    const std::string file = line.substr(slash + 1);
+    if (file.rfind(kPrefix, 0) != 0) continue;
+    const auto so = file.find(".so", kPrefix.size());
+    if (so == std::string::npos) continue;
+    return fmt::format("{} ({})", file.substr(kPrefix.size(), so - kPrefix.size()), file);
+  }
+  return {};
+}
+
+Environment collect_environment(int threads, std::string timing_mode, const EnvironmentOptions& options) {
+  Environment e;
+  const std::string source_dir = options.source_dir.empty() ? default_source_dir() : options.source_dir;
+  if (const auto head = command_output("git -C " + shell_quote(source_dir) + " rev-parse HEAD")) {
+    e.git_commit = trim(*head);
+    if (const auto status = command_output("git -C " + shell_quote(source_dir) +
+                                           " status --porcelain --untracked-files=no")) {
+      e.git_dirty = !trim(*status).empty();
+    }
+  }
+  e.compiler = compiler_name();
+#ifdef __VERSION__
+  e.compiler_version = __VERSION__;
+#endif
+  e.build_type = options.build_type;
+#ifdef TCBENCH_BUILD_TYPE
+  if (e.build_type.empty()) e.build_type = TCBENCH_BUILD_TYPE;
+#endif
+  if (e.build_type.empty()) e.build_type = "unknown";
+#ifdef __OPTIMIZE__
+  e.optimized = true;
+#endif
+#ifndef NDEBUG
+  e.assertions = true;
+#endif
+  e.eigen_version = fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+  e.tbb_version = tbb_version_text();
+  e.fmt_version = fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100);
+  e.ipopt_version = ipopt_version();
+  e.mumps_version = mumps_version();
+  e.cpu_model = colon_field(read_text("/proc/cpuinfo"), "model name");
+  e.hardware_threads = std::thread::hardware_concurrency();
+  utsname u{};
+  if (uname(&u) == 0) e.os = fmt::format("{} {} {}", u.sysname, u.release, u.machine);
+  e.os_release = os_release_name(read_text("/etc/os-release"));
+  e.threads = threads;
+  e.timing_mode = std::move(timing_mode);
+  return e;
+}
+
+void to_json(nlohmann::json& j, const Environment& e) {
+  j = nlohmann::json{
+      {"git_commit", e.git_commit},
+      {"git_dirty", e.git_dirty},
+      {"compiler", e.compiler},
+      {"compiler_version", e.compiler_version},
+      {"build_type", e.build_type},
+      {"optimized", e.optimized},
+      {"assertions", e.assertions},
+      {"eigen_version", e.eigen_version},
+      {"tbb_version", e.tbb_version},
+      {"fmt_version", e.fmt_version},
+      {"ipopt_version", e.ipopt_version},
+      {"mumps_version", e.mumps_version},
+      {"cpu_model", e.cpu_model},
+      {"hardware_threads", e.hardware_threads},
+      {"os", e.os},
+      {"os_release", e.os_release},
+      {"threads", e.threads},
+      {"timing_mode", e.timing_mode},
+  };
+}
+
+void from_json(const nlohmann::json& j, Environment& env) {
+  try {
+    env = parse_environment(j);
+  } catch (const Error& e) {
+    throw Error(fmt::format("environment: {}", e.what()));
+  }
+}
+
+void write_environment_file(const std::string& path, const Environment& env) {
+  const nlohmann::json j = env;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(fmt::format("{}: cannot write file ({})", path, std::strerror(errno)));
+  out << j.dump(2) << '\n';
+  out.close();
+  if (!out) throw Error(fmt::format("{}: cannot write file", path));
+}
+
+Environment read_environment_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot read file ({})", path, std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: not valid JSON ({})", path, e.what()));
+  }
+  try {
+    return parse_environment(j);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+}  // namespace tcbench

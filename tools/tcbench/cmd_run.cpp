@@ -1,0 +1,160 @@
+// tcbench run SUITE: the sweep. Validates the suite before any work, runs it with progress on stderr,
+// stops cleanly on SIGINT/SIGTERM (finished rows are kept; --resume continues), writes the report.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "tcbench/report/report.hpp"
+#include "tcbench/sweep/sweeper.hpp"
+
+namespace tcbench::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+struct RunArgs {
+  std::string suite;
+  std::string out;
+  int jobs = 0;
+  std::string shard;
+  bool resume = false;
+  bool timing = false;
+  int timing_repeats = 3;
+  bool quiet = false;
+  bool force = false;
+  bool no_trajectories = false;
+};
+
+// Progress on stderr: a bar on a terminal, one line per 10% otherwise. Called from worker threads.
+class Progress final : public SweepObserver {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+  void on_training(const std::string& system, const std::string& terminal) override {
+    if (!quiet_) fmt::print(stderr, "training {} on {}\n", terminal, system);
+  }
+  void on_start(std::size_t to_run, std::size_t skipped) override {
+    start_ = std::chrono::steady_clock::now();
+    if (!quiet_) fmt::print(stderr, "running {} scenarios ({} already done)\n", to_run, skipped);
+  }
+  void on_scenario_done(std::size_t done, std::size_t total, const std::string& status) override {
+    if (quiet_) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (status != "converged") ++not_converged_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = total ? static_cast<int>(width * done / total) : width;
+      fmt::print(stderr, "\r[{:<{}}] {}/{}  {:.1f}/s  ETA {:.0f}s  not converged {}",
+                 std::string(filled, '#'), width, done, total, rate, eta, not_converged_);
+      if (done == total) fmt::print(stderr, "\n");
+    } else {
+      const std::size_t decile = total ? 10 * done / total : 10;
+      if (decile > last_decile_) {
+        last_decile_ = decile;
+        fmt::print(stderr, "{}% ({}/{}), {:.1f} scenarios/s, ETA {:.0f}s\n", 10 * decile, done, total, rate,
+                   eta);
+      }
+    }
+  }
+
+ private:
+  bool quiet_, tty_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t last_decile_ = 0;
+  std::size_t not_converged_ = 0;
+};
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  int k = 0, n = 0;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> k >> slash >> n) || slash != '/' || !in.eof() || n < 1 || k < 1 || k > n) {
+    throw UsageError(fmt::format("--shard: expected K/N with 1 <= K <= N, got '{}'", text));
+  }
+  return {k - 1, n};
+}
+
+int run_suite(const RunArgs& a) {
+  if (a.jobs < 0) throw UsageError(fmt::format("--jobs must be >= 0, got {}", a.jobs));
+  if (a.timing_repeats < 1)
+    throw UsageError(fmt::format("--timing-repeats must be >= 1, got {}", a.timing_repeats));
+  const auto [shard_index, shard_count] = a.shard.empty() ? std::pair<int, int>{0, 1} : parse_shard(a.shard);
+  // Parse and validate everything before creating anything.
+  const SuiteSpec spec = parse_suite_file(a.suite);
+  const std::vector<Scenario> scenarios = expand(spec, a.force);
+  std::ifstream in(a.suite, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+
+  SweepOptions o;
+  o.out_dir = a.out.empty() ? "reports/" + spec.name : a.out;
+  o.jobs = a.jobs;
+  o.shard_index = shard_index;
+  o.shard_count = shard_count;
+  o.resume = a.resume;
+  o.timing = a.timing;
+  o.timing_repeats = a.timing_repeats;
+  o.write_trajectories = !a.no_trajectories;
+  o.stop = &g_stop;
+  o.source_dir = TCBENCH_SOURCE_DIR;
+  o.build_type = TCBENCH_BUILD_TYPE;
+  o.suite_text = text.str();
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  Progress progress(a.quiet);
+  const SweepSummary s = run_sweep(spec, scenarios, o, &progress);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  const ReportResult report = write_report(o.out_dir, ReportOptions{});
+  if (s.interrupted) {
+    fmt::print(stderr,
+               "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"
+               "resume with: tcbench run {} --out {} --resume{}\n",
+               s.run, s.in_shard - s.skipped, o.out_dir, a.suite, o.out_dir,
+               a.shard.empty() ? "" : " --shard " + a.shard);
+    return 130;
+  }
+  if (!a.quiet) {
+    fmt::print(stderr,
+               "{} scenarios run ({} skipped), {} converged, {} errors, {:.1f} s on {} threads ({})\n", s.run,
+               s.skipped, s.converged, s.errors, s.wall_s, s.threads, s.timing_mode);
+    fmt::print(stderr, "report: {}\n", report.report_path);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_run_command(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Run a suite of scenarios and write CSV and Markdown reports");
+  cmd->add_option("suite", a->suite, "Suite file (TOML, see docs/suite-format.md)")->required();
+  cmd->add_option("--out", a->out, "Output directory (default reports/<suite name>/)");
+  cmd->add_option("--jobs,-j", a->jobs, "Worker threads (default: all cores)");
+  cmd->add_option("--shard", a->shard, "Run only the deterministic slice K/N");
+  cmd->add_flag("--resume", a->resume, "Skip scenarios already in DIR/results.csv");
+  cmd->add_flag("--timing", a->timing, "Timing mode: one solver thread, repeated runs");
+  cmd->add_option("--timing-repeats", a->timing_repeats, "Repeats per scenario in timing mode")
+      ->capture_default_str();
+  cmd->add_flag("--quiet,-q", a->quiet, "No progress output");
+  cmd->add_flag("--force", a->force, "Run a grid larger than the suite's max_scenarios");
+  cmd->add_flag("--no-trajectories", a->no_trajectories, "Do not write trajectories/<id>.csv");
+  return [a] { return run_suite(*a); };
+}
+
+}  // namespace tcbench::cli
