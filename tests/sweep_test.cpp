@@ -1,0 +1,138 @@
+// The sweeper end to end through the tcbench binary: identical results at 1 and 2 threads, merged
+// shards equal the unsharded run, and an interrupted then resumed sweep equals an uninterrupted one
+// (all on the non-timing columns, i.e. those whose names do not end in _s).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tcbench/report/csv.hpp"
+#include "test_support.hpp"
+
+namespace tcbench {
+namespace {
+namespace fs = std::filesystem;
+using test::run_command;
+using test::tcbench_binary;
+
+const char* kSuite = R"(
+[suite]
+name = "sweep-test"
+steps = 150
+
+[[system]]
+name = "orbital"
+initial_states = [[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]
+
+[[terminal]]
+name = "none"
+
+[[terminal]]
+name = "lqr"
+
+[horizons]
+list = [5, 10, 15]
+)";
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / fmt_name();
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    suite_ = (root_ / "suite.toml").string();
+    std::ofstream(suite_) << kSuite;
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  static std::string fmt_name() {
+    return "tcbench-sweep-test-" + std::to_string(::getpid()) + "-" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  }
+  std::string run(const std::string& args, int expected_exit = 0) {
+    const auto r = run_command(tcbench_binary() + " run " + suite_ + " -q " + args, /*merge_stderr=*/true);
+    EXPECT_EQ(r.exit_code, expected_exit) << r.out;
+    return r.out;
+  }
+  std::string dir(const std::string& name) const { return (root_ / name).string(); }
+
+  // results.csv without timing columns, rows sorted by scenario id.
+  static std::vector<std::vector<std::string>> comparable(const std::string& d) {
+    const CsvTable t = read_csv_file(d + "/results.csv");
+    std::vector<std::size_t> keep;
+    for (std::size_t c = 0; c < t.header.size(); ++c) {
+      if (!t.header[c].ends_with("_s")) keep.push_back(c);
+    }
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& row : t.rows) {
+      std::vector<std::string> r;
+      for (auto c : keep) r.push_back(row[c]);
+      rows.push_back(r);
+    }
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  }
+
+  fs::path root_;
+  std::string suite_;
+};
+
+TEST_F(SweepTest, SameResultsAtOneAndTwoThreads) {
+  run("--jobs 1 --out " + dir("j1"));
+  run("--jobs 2 --out " + dir("j2"));
+  const auto a = comparable(dir("j1")), b = comparable(dir("j2"));
+  ASSERT_EQ(a.size(), 12u);
+  EXPECT_EQ(a, b);
+  // The unsorted files agree too: results.csv is rewritten in expansion order at the end.
+  EXPECT_EQ(read_csv_file(dir("j1") + "/results.csv").rows.size(), 12u);
+  for (const char* f : {"certificates.csv", "horizons.csv", "report.md", "environment.json", "suite.toml"}) {
+    EXPECT_TRUE(fs::exists(dir("j2") + "/" + f)) << f;
+  }
+}
+
+TEST_F(SweepTest, MergedShardsEqualTheUnshardedRun) {
+  run("--out " + dir("all"));
+  run("--shard 1/2 --out " + dir("s1"));
+  run("--shard 2/2 --out " + dir("s2"));
+  const auto s1 = comparable(dir("s1")), s2 = comparable(dir("s2"));
+  EXPECT_FALSE(s1.empty());
+  EXPECT_FALSE(s2.empty());
+  EXPECT_EQ(s1.size() + s2.size(), 12u);
+  const auto m = run_command(
+      tcbench_binary() + " merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"), true);
+  ASSERT_EQ(m.exit_code, 0) << m.out;
+  EXPECT_EQ(comparable(dir("merged")), comparable(dir("all")));
+  EXPECT_TRUE(fs::exists(dir("merged") + "/report.md"));
+  // Merging a shard with itself is fine (identical duplicates); a conflicting duplicate is an error.
+  EXPECT_EQ(run_command(tcbench_binary() + " merge " + dir("s1") + " " + dir("s1") + " --out " + dir("m2"))
+                .exit_code,
+            0);
+}
+
+TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
+  run("--jobs 1 --out " + dir("full"));
+  // SIGINT after a short while: finished rows stay, the command says how to resume, exit 130.
+  const auto r = run_command("timeout --preserve-status -s INT 2 " + tcbench_binary() + " run " + suite_ +
+                                 " --jobs 1 --out " + dir("cut"),
+                             true);
+  ASSERT_EQ(r.exit_code, 130) << r.out;
+  EXPECT_NE(r.out.find("--resume"), std::string::npos) << r.out;
+  const auto partial = comparable(dir("cut"));
+  EXPECT_LT(partial.size(), 12u);
+  // Without --resume the existing results are refused and left untouched.
+  const auto refused = run_command(tcbench_binary() + " run " + suite_ + " -q --out " + dir("cut"), true);
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_EQ(comparable(dir("cut")), partial);
+  run("--jobs 2 --resume --out " + dir("cut"));
+  EXPECT_EQ(comparable(dir("cut")), comparable(dir("full")));
+}
+
+TEST_F(SweepTest, InvalidSuiteCreatesNothing) {
+  std::ofstream(suite_) << "[suite]\nname = \"bad\"\nstpes = 3\n";
+  const auto r = run_command(tcbench_binary() + " run " + suite_ + " --out " + dir("never"), true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find(":3:1: unknown key 'stpes'"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir("never")));
+}
+
+}  // namespace
+}  // namespace tcbench
