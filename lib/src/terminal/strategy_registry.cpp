@@ -4,7 +4,10 @@
 #include <functional>
 
 #include "tcbench/error.hpp"
+#include "tcbench/terminal/adp_policy_iteration.hpp"
+#include "tcbench/terminal/approximate_value_iteration.hpp"
 #include "tcbench/terminal/basic_strategies.hpp"
+#include "tcbench/terminal/lqr_finite_tail.hpp"
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -16,12 +19,22 @@ struct Entry {
   std::function<std::unique_ptr<Strategy>(const OptionReader&)> make;
 };
 
+// One line per strategy: its name, description, declared options and factory.
+template <class S>
+Entry entry(std::string name, std::string description) {
+  return {{std::move(name), std::move(description), S::option_infos()},
+          [](const OptionReader& r) { return std::make_unique<S>(S::from(r)); }};
+}
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = {
-      {{"none", "no terminal cost, V_f = 0", {}},
-       [](const OptionReader&) { return std::make_unique<NoneStrategy>(); }},
-      {{"lqr", "V_f = x'Px with P the DARE solution of the linearisation at the origin", {}},
-       [](const OptionReader&) { return std::make_unique<LqrStrategy>(); }},
+      entry<NoneStrategy>("none", "no terminal cost, V_f = 0 (certificate: Grune's alpha_N bound)"),
+      entry<LqrStrategy>("lqr", "V_f = x'Px, P the DARE solution of the linearisation at the origin"),
+      entry<LqrFiniteTailStrategy>("lqr-tail",
+                                   "Kohler-Allgower finite tail: cost of M steps of u = Kx on the model"),
+      entry<AdpPolicyIteration>("adp-pi", "ADP policy iteration from the LQR law on a monomial basis"),
+      entry<ApproximateValueIteration>("avi",
+                                       "approximate value iteration from V = 0 on a monomial basis (seed)"),
   };
   return all;
 }
