@@ -68,9 +68,22 @@ TEST_P(EveryStrategy, TerminalCostHasTheStrategysClosedForm) {
   const std::string& name = GetParam();
   if (name == "none") {
     EXPECT_EQ(Pf.norm(), 0.0);
-  } else if (name == "lqr" || name == "adp-pi" || name == "avi") {
-    // lqr is the DARE solution; policy iteration and value iteration converge to it.
+  } else if (name == "lqr" || name == "adp-pi") {
+    // lqr is the DARE solution; policy iteration (Hewer's iteration on a linear problem) reaches it.
     EXPECT_LE((Pf - lqr.P).norm(), 1e-4 * lqr.P.norm()) << name << "\n" << Pf << "\nvs\n" << lqr.P;
+  } else if (name == "avi") {
+    // Value iteration from V^0 = 0 is the Riccati recursion: the terminal cost is the iterate P_{i*}.
+    const auto iterations = t.certificate.get("iterations");
+    ASSERT_TRUE(iterations.has_value());
+    const auto [A, B] = linearize_at_origin(*p.system);
+    const Matrix& Q = p.cost.Q();
+    const Matrix& R = p.cost.R();
+    Matrix P = Matrix::Zero(n, n);
+    for (int i = 0; i < static_cast<int>(*iterations); ++i) {
+      P = Q + A.transpose() * P * A -
+          A.transpose() * P * B * (R + B.transpose() * P * B).ldlt().solve(B.transpose() * P * A);
+    }
+    EXPECT_LE((Pf - P).norm(), 1e-9 * P.norm()) << "\n" << Pf << "\nvs\n" << P;
   } else if (name == "lqr-tail") {
     // x'P_M x with P_M = sum_{k<M} (A_K')^k (Q + K'RK) A_K^k, M the strategy's default tail.
     const auto [A, B] = linearize_at_origin(*p.system);

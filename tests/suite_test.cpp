@@ -690,7 +690,8 @@ horizons = [5]
   EXPECT_EQ(parse_error(head + "name = \"lqrr\"\n"),
             "t.toml:8:8: unknown terminal strategy 'lqrr' (did you mean 'lqr'?)");
   EXPECT_EQ(parse_error(head + "name = \"none\"\noptions = { tail = 3 }\n"),
-            "t.toml:9:13: strategy 'none' has no option 'tail' (it takes no options)");
+            "t.toml:9:13: strategy 'none' has no option 'tail' (valid options: riccati_steps, ocp_samples, "
+            "ocp_horizon, omega, seed)");
   EXPECT_EQ(parse_error(head + "name = \"none\"\noptions = 3\n"),
             "t.toml:9:11: 'terminal[0].options' must be a table, got integer");
   EXPECT_EQ(parse_error(head + "name = \"none\"\n[[terminal]]\nname = \"none\"\n"),
@@ -1027,7 +1028,12 @@ TEST(ScenarioIds, CanonicalTextAndHash) {
   const auto scenarios = expand(parse_suite_string(kGrid, "a.toml"));
   const std::string text = scenario_canonical_text(scenarios[1]);
   EXPECT_THAT(text, StartsWith("tcbench-scenario/1\nsystem.name=orbital\nsystem.param.dt=0.05\n"));
-  EXPECT_THAT(text, HasSubstr("\nterminal.name=none\nhorizon=5\nx0=0.3,0.2,0,0\nclosed_loop.steps=50\n"));
+  // Every declared option of the strategy enters, defaults filled in, sorted by name.
+  EXPECT_THAT(
+      text,
+      HasSubstr("\nterminal.name=none\nterminal.option.ocp_horizon=60\nterminal.option.ocp_samples=0\n"
+                "terminal.option.omega=0.12\nterminal.option.riccati_steps=1000\nterminal.option.seed=1\n"
+                "horizon=5\nx0=0.3,0.2,0,0\nclosed_loop.steps=50\n"));
   EXPECT_THAT(text, HasSubstr("\nsolver.tol=1e-08\n"));
   EXPECT_EQ(scenarios[1].id, fmt::format("{:016x}", fnv1a64(text)));
 
@@ -1133,8 +1139,9 @@ TEST(InitialStates, SamplesAreDeterministicAndInsideTheirBounds) {
   EXPECT_EQ(sa[0][0], -0.3519897831022277);
   EXPECT_EQ(sa[0][1], -0.21870087821790782);
   EXPECT_EQ(sa[0][3], -0.09868122501141306);
-  // A golden id: it may only change together with the version line of the canonical text.
-  EXPECT_EQ(expand(a)[0].id, "e24d51402512bfe1");
+  // A golden id: it changes only with the canonical text's version line or the content it hashes
+  // (last changed when "none" gained its certificate options).
+  EXPECT_EQ(expand(a)[0].id, "99ae3e394c3df593");
   EXPECT_EQ(ids_of(expand(a)), ids_of(expand(b)));
 }
 
