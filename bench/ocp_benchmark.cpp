@@ -72,9 +72,8 @@ void BM_ClosedLoop(benchmark::State& state, const std::string& strategy) {
     const ClosedLoopResult r = simulate_closed_loop(orbital(), terminal, solver, orbital_x0(), N, settings);
     benchmark::DoNotOptimize(r.closed_loop_cost);
   }
-  state.counters["per_step"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * settings.steps,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * settings.steps,
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 const bool registered = [] {
@@ -89,7 +88,10 @@ const bool registered = [] {
         ->Arg(40)
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RegisterBenchmark("BM_ColdSolve/lqr", BM_ColdSolve)->Arg(10)->Arg(40)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ColdSolve/lqr", BM_ColdSolve)
+      ->Arg(10)
+      ->Arg(40)
+      ->Unit(benchmark::kMillisecond);
   return true;
 }();
 
