@@ -686,7 +686,8 @@ TrainedTerminal LqrFiniteTailStrategy::train(const Problem& problem) const {
           "exact C(rho) of the linearisation at the same rho: sup_k rho^-k ||W^1/2 A_K^k Q^-1/2||^2 (theory "
           "§4.2)");
   }
-  c.set("C_rho_M", fit.C * std::pow(fit.rho, o.tail), "C rho^M (<= 1: the tail term of N_KA is inactive)");
+  c.set("C_rho_M", fit.C * std::pow(fit.rho, o.tail),
+        "C rho^M; the tail term of N_KA(M) is ln(C rho^M gamma) (theory §4.3)");
   c.set("tail_min", min_tail(fit.C, fit.rho), "smallest M with C rho^M <= 1 (theory §4.4)");
 
   const double vbar = o.vbar.value_or(max_state_cost(Q, sys.state_box()));

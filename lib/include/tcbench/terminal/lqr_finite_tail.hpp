@@ -49,8 +49,9 @@ namespace tcbench {
 /// which equals the S_k-sum without forming the S_k. Cost per evaluation: value M - 1 steps of f;
 /// gradient M - 1 linearisations; Hessian M - 1 linearisations and M - 1 lambda-Hessians.
 /// Outside the region where the unconstrained K-loop of the model converges, the rollout may grow without
-/// bound and the value becomes huge or NaN (e.g. chen-allgower from |x_i| ~ 0.4); Ipopt treats NaN as an
-/// evaluation error and shortens the step.
+/// bound and the value becomes huge or NaN (e.g. chen-allgower from |x_i| ~ 0.4). Ipopt cuts back a
+/// line-search step whose trial value is not finite, and a non-finite value at the starting point ends
+/// the solve with SolveStatus::kInvalidNumberDetected.
 ///
 /// Thread safety and allocation: the object is immutable and shared by many threads at once. Scratch
 /// storage (the stored rollout xi_0..xi_{M-1}, the Jacobians G_k, two costate vectors and a few small
@@ -172,11 +173,11 @@ RolloutSummary simulate_lqr(const Problem& problem, const Matrix& K, const Matri
 /// C(rho) = max_k max_ratio[k] / rho^k (theory §4.2 step 2), evaluated in log space.
 double decay_constant(const std::vector<double>& max_ratio, double rho);
 
-/// For a linear model (or the linearisation) the exact ratios of theory §4.2 step 2:
-///   r_k = sup_x l(xi_k, K xi_k) / l(x, 0) = || W^{1/2} A_K^k Q^{-1/2} ||_2^2 = lambda_max(Q^{-1/2} (A_K^k)'
-///   W A_K^k Q^{-1/2}),
-/// for k = 0, 1, ... until r_k <= decay * r_0 or k = max_steps - 1. Then decay_constant(r, rho) is the
-/// exact C(rho) = sup_k rho^{-k} r_k (up to the truncation) and fit_decay(r, ...) the exact local fit.
+/// For a linear model (or the linearisation) the exact ratios of theory §4.2 step 2,
+///   r_k = sup_x l(xi_k, K xi_k) / l(x, 0) = ||W^{1/2} A_K^k Q^{-1/2}||_2^2,
+/// i.e. the largest generalised eigenvalue of ((A_K^k)' W A_K^k, Q), for k = 0, 1, ... until
+/// r_k <= decay * r_0 or k = max_steps - 1. Then decay_constant(r, rho) is the exact C(rho) =
+/// sup_k rho^{-k} r_k (up to the truncation) and fit_decay(r, ...) the exact local fit.
 std::vector<double> linear_decay_ratios(const Matrix& A_K, const Matrix& W, const Matrix& Q, int max_steps,
                                         double decay);
 
@@ -219,7 +220,11 @@ int min_tail(double C, double rho);
 ///     epsilon_invariant_ellipsoid. Option epsilon_source chooses which enters the horizon (default: the
 ///     sampled trajectories).
 ///  3. C(rho) from the same probe points at the chosen epsilon (nonlinear simulation until the cost has
-///     decayed by `decay`), rho from a grid in (rho_min, 1) minimising gamma = C / (1 - rho).
+///     decayed by `decay`), rho from a grid in (rho_min, 1) minimising gamma = C / (1 - rho). The
+///     extremal probe v_W attains the k = 0 term lambda_max(Q^{-1/2} W Q^{-1/2}) exactly, so where the sup
+///     is at k = 0 (orbital, theory §4.2: C = 1 + sigma_max(K)^2 / 50 = 3.738) the estimate is that value,
+///     not the lower 3.67-3.72 of plain sampling. C_linear (the exact C of the linearisation at the same
+///     rho) is reported alongside.
 ///  4. vbar: option, default max_X l(x, 0) (theory §9 item 1; the value for which theory §4.4 reproduces
 ///     the seed's 210 with the seed's constants).
 ///  5. horizon = ka_horizon(C, rho, epsilon, vbar, M); N_0 = n0(gamma, epsilon, vbar).
@@ -229,7 +234,9 @@ int min_tail(double C, double rho);
 ///
 /// Default tail M = 14: the smallest M with C rho^M <= 1 for the seed's C = 3.66, rho = 0.91 (theory
 /// §4.4), so that the tail term of N_KA does not exceed ln gamma; the certificate also reports tail_min,
-/// the same quantity for the estimated C, rho.
+/// the same quantity for the estimated C, rho. Note that when vbar / epsilon < gamma the first term is
+/// ln(vbar / epsilon) < ln gamma and the tail term ln(C rho^M gamma) can still decide N_KA for M >= tail_min
+/// (orbital with the sampled epsilon: N_KA = 145 for M = 14, 141 for M >= 16).
 class LqrFiniteTailStrategy final : public Strategy {
  public:
   struct Options {
