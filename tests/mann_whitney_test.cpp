@@ -95,4 +95,21 @@ TEST(MannWhitney, RejectsEmptyAndNonFinite) {
 }
 
 }  // namespace
+// Published value: SciPy's mannwhitneyu documentation example (males vs females, exact method):
+// U = 17, two-sided p = 0.1111 (= 2 * 7 / 126).
+TEST(MannWhitney, KnownValueFromSciPyDocumentation) {
+  const auto r = mann_whitney_u({19, 22, 16, 29, 24}, {20, 11, 17, 12});
+  EXPECT_DOUBLE_EQ(r.u_x, 17.0);
+  EXPECT_DOUBLE_EQ(r.u_y, 3.0);
+  EXPECT_TRUE(r.exact);
+  EXPECT_NEAR(r.p_value, 14.0 / 126.0, 1e-12);
+}
+
+TEST(MannWhitney, SeparatedSamplesReachTheSmallestPValue) {
+  const auto r = mann_whitney_u({1, 2, 3, 4}, {5, 6, 7, 8});
+  EXPECT_DOUBLE_EQ(r.u_x, 0.0);
+  EXPECT_NEAR(r.p_value, 2.0 / 70.0, 1e-15);
+  EXPECT_NEAR(r.p_value, smallest_p_value(4, 4), 1e-15);
+}
+
 }  // namespace tcbench::stats

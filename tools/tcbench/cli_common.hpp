@@ -36,5 +36,6 @@ Runner add_horizon_command(CLI::App& app);
 Runner add_train_command(CLI::App& app);
 Runner add_run_command(CLI::App& app);
 Runner add_merge_command(CLI::App& app);
+Runner add_compare_command(CLI::App& app);
 
 }  // namespace tcbench::cli

@@ -89,4 +89,21 @@ MannWhitneyResult mann_whitney_u(const std::vector<double>& x, const std::vector
   return r;
 }
 
+double smallest_p_value(std::size_t n_x, std::size_t n_y) {
+  // 1 / C(n_x + n_y, n_x) as a running product, which stays in range for any sizes.
+  double inverse_binomial = 1.0;
+  const std::size_t k = std::min(n_x, n_y), n = n_x + n_y;
+  for (std::size_t i = 1; i <= k; ++i) {
+    inverse_binomial *= static_cast<double>(i) / static_cast<double>(n - k + i);
+  }
+  return std::min(1.0, 2.0 * inverse_binomial);
+}
+
+std::size_t min_repetitions_for(double alpha) {
+  if (!(alpha > 0.0)) throw Error("Mann-Whitney U: the significance level must be positive");
+  std::size_t n = 1;
+  while (smallest_p_value(n, n) >= alpha) ++n;
+  return n;
+}
+
 }  // namespace tcbench::stats

@@ -9,6 +9,7 @@
 /// approximation with tie correction and a continuity correction of 1/2 (as in most statistics
 /// packages' "asymptotic" method).
 
+#include <cstddef>
 #include <vector>
 
 namespace tcbench::stats {
@@ -22,5 +23,13 @@ struct MannWhitneyResult {
 
 /// Throws tcbench::Error when a sample is empty or contains a non-finite value.
 MannWhitneyResult mann_whitney_u(const std::vector<double>& x, const std::vector<double>& y);
+
+/// The smallest two-sided p-value the test can give for samples of sizes n_x and n_y: 2 / C(n_x + n_y,
+/// n_x), reached when the samples do not overlap at all (capped at 1). When it is not below the
+/// significance level, no outcome can be significant: 3 + 3 values give 0.1, 4 + 4 give 0.0286.
+double smallest_p_value(std::size_t n_x, std::size_t n_y);
+
+/// The smallest n such that n + n values can reach p < alpha (smallest_p_value(n, n) < alpha).
+std::size_t min_repetitions_for(double alpha);
 
 }  // namespace tcbench::stats

@@ -1,0 +1,66 @@
+#pragma once
+/// \file compare/results_comparison.hpp
+/// `tcbench compare` on two results.csv files (docs/metrics.md): did a change alter the results, and
+/// did it slow the sweep down?
+///
+/// Rows are paired by `scenario_id`. Every column whose name does not end in `_s` is a result and
+/// must agree: two fields agree when they are equal as text, or both parse as numbers a, b with
+/// |a - b| <= atol + rtol max(|a|, |b|) (two NaNs agree; infinities only with themselves). A row in
+/// one file only, a result column in one file only, or a field that disagrees is a difference;
+/// any difference fails the comparison.
+///
+/// Columns ending in `_s` are timings. Per timing column: the pairs where both fields are positive
+/// numbers, the median of the per-pair ratios new/base, and the exact sign test of how many pairs
+/// went up vs down. With the column's GateRule (CompareSettings::rule_for(column)) the verdict is
+/// the same as for benchmarks (compare/benchmark_comparison.hpp), the sign test taking the place of
+/// the U test; `scenario_wall_s` is the column a user gates on, the others are reported alike.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "tcbench/compare/benchmark_comparison.hpp"
+#include "tcbench/compare/compare_settings.hpp"
+#include "tcbench/report/csv.hpp"
+
+namespace tcbench {
+
+struct ResultDifference {
+  std::string scenario_id;  ///< empty for a column-level difference
+  std::string column;       ///< empty for a missing row
+  std::string base_value;
+  std::string new_value;
+  std::string where;  ///< "BASE:LINE vs NEW:LINE", or the file holding the lone row / column
+};
+
+struct TimingDelta {
+  std::string column;
+  std::size_t pairs = 0;      ///< pairs with both values positive
+  double median_ratio = 0.0;  ///< NaN when there are no pairs
+  double p_value = 1.0;       ///< sign test; NaN when not tested
+  GateRule rule;
+  Verdict verdict = Verdict::kSame;
+  std::string note;
+};
+
+struct ResultsComparison {
+  std::size_t rows_compared = 0;   ///< scenario ids present in both files
+  std::size_t result_columns = 0;  ///< non-timing columns compared
+  std::vector<ResultDifference> differences;
+  std::vector<TimingDelta> timings;
+  std::size_t timing_failures = 0;  ///< timing columns with verdict slower
+};
+
+/// Throws Error when a file has no `scenario_id` column or repeats an id.
+ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidate,
+                                  const CompareSettings& settings);
+
+/// Whether two fields agree under the tolerances (see the file comment).
+bool fields_agree(const std::string& a, const std::string& b, double rtol, double atol);
+
+/// Markdown: a summary line, the differences (at most `max_differences` listed, the rest counted)
+/// and the timing table.
+std::string render_results_comparison(const ResultsComparison& comparison, const CompareSettings& settings,
+                                      std::size_t max_differences = 50);
+
+}  // namespace tcbench

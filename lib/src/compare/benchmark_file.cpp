@@ -1,0 +1,108 @@
+#include "tcbench/compare/benchmark_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "tcbench/error.hpp"
+
+namespace tcbench {
+namespace {
+
+double unit_in_seconds(const std::string& unit, const std::string& where) {
+  if (unit == "ns") return 1e-9;
+  if (unit == "us") return 1e-6;
+  if (unit == "ms") return 1e-3;
+  if (unit == "s") return 1.0;
+  throw Error(fmt::format("{}: unknown time_unit '{}' (expected ns, us, ms or s)", where, unit));
+}
+
+std::string string_field(const nlohmann::json& entry, const char* key) {
+  const auto it = entry.find(key);
+  return it != entry.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+}  // namespace
+
+std::string to_string(TimeMetric metric) {
+  return metric == TimeMetric::kRealTime ? "real_time" : "cpu_time";
+}
+
+TimeMetric parse_time_metric(const std::string& text) {
+  if (text == "real_time") return TimeMetric::kRealTime;
+  if (text == "cpu_time") return TimeMetric::kCpuTime;
+  throw Error(fmt::format("unknown time metric '{}' (expected real_time or cpu_time)", text));
+}
+
+BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& source_name,
+                                   TimeMetric metric) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(fmt::format("{}: not valid JSON (byte {}): {}", source_name, e.byte, e.what()));
+  }
+  if (!doc.is_object())
+    throw Error(fmt::format("{}: not a Google Benchmark JSON file (no top-level object)", source_name));
+  const auto benchmarks = doc.find("benchmarks");
+  if (benchmarks == doc.end() || !benchmarks->is_array()) {
+    throw Error(fmt::format("{}: not a Google Benchmark JSON file (no 'benchmarks' array)", source_name));
+  }
+  BenchmarkFile file;
+  file.path = source_name;
+  const auto context = doc.find("context");
+  file.context = context != doc.end() && context->is_object() ? *context : nlohmann::json::object();
+
+  std::map<std::string, std::size_t> index;
+  auto slot = [&](const std::string& name) -> BenchmarkSamples& {
+    const auto [it, inserted] = index.emplace(name, file.benchmarks.size());
+    if (inserted) file.benchmarks.push_back(BenchmarkSamples{name, {}, {}, false});
+    return file.benchmarks[it->second];
+  };
+  const char* time_key = metric == TimeMetric::kRealTime ? "real_time" : "cpu_time";
+  for (std::size_t i = 0; i < benchmarks->size(); ++i) {
+    const nlohmann::json& entry = (*benchmarks)[i];
+    const std::string where = fmt::format("{}: benchmarks[{}]", source_name, i);
+    if (!entry.is_object()) throw Error(where + ": not an object");
+    std::string name = string_field(entry, "run_name");
+    if (name.empty()) name = string_field(entry, "name");
+    if (name.empty()) throw Error(where + ": no 'name'");
+    const std::string run_type = string_field(entry, "run_type");
+    if (!run_type.empty() && run_type != "iteration") {
+      BenchmarkSamples& s = slot(name);
+      s.aggregates_only = s.seconds.empty();
+      continue;
+    }
+    BenchmarkSamples& s = slot(name);
+    const auto error = entry.find("error_occurred");
+    if (error != entry.end() && error->is_boolean() && error->get<bool>()) {
+      s.error = string_field(entry, "error_message");
+      if (s.error.empty()) s.error = "error_occurred";
+      continue;
+    }
+    const auto time = entry.find(time_key);
+    if (time == entry.end() || !time->is_number() || !std::isfinite(time->get<double>()) ||
+        time->get<double>() < 0.0) {
+      throw Error(fmt::format("{} ('{}'): '{}' is missing or not a finite non-negative number", where, name,
+                              time_key));
+    }
+    const std::string unit = string_field(entry, "time_unit");
+    s.seconds.push_back(time->get<double>() * unit_in_seconds(unit.empty() ? "ns" : unit, where));
+    s.aggregates_only = false;
+  }
+  return file;
+}
+
+BenchmarkFile read_benchmark_file(const std::string& path, TimeMetric metric) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot read file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(fmt::format("{}: cannot read file", path));
+  return parse_benchmark_json(text.str(), path, metric);
+}
+
+}  // namespace tcbench

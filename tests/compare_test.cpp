@@ -1,0 +1,406 @@
+// tcbench compare: the benchmark JSON reader, the verdict logic, the settings file, the results.csv
+// comparison, and the CLI's exit codes on the committed fixtures (tests/fixtures/compare).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tcbench/compare/benchmark_comparison.hpp"
+#include "tcbench/compare/benchmark_file.hpp"
+#include "tcbench/compare/compare_settings.hpp"
+#include "tcbench/compare/results_comparison.hpp"
+#include "tcbench/error.hpp"
+#include "tcbench/report/csv.hpp"
+#include "tcbench/stats/mann_whitney.hpp"
+#include "tcbench/stats/sign_test.hpp"
+#include "tcbench/sweep/suite.hpp"
+#include "test_support.hpp"
+
+namespace tcbench {
+namespace {
+
+const std::string kFixtures = std::string(TCBENCH_SOURCE_DIR) + "/tests/fixtures/compare/";
+
+// A benchmark file with one benchmark whose repetitions are `samples` (in ns).
+BenchmarkFile file_with(const std::string& name, const std::vector<double>& samples) {
+  BenchmarkFile f;
+  f.path = "test";
+  BenchmarkSamples s;
+  s.name = name;
+  for (double v : samples) s.seconds.push_back(v * 1e-9);
+  f.benchmarks.push_back(s);
+  return f;
+}
+
+std::vector<double> scaled(std::vector<double> v, double factor) {
+  for (double& x : v) x *= factor;
+  return v;
+}
+
+const std::vector<double> kTen = {100, 101, 102, 103, 104, 105, 106, 107, 108, 109};
+
+// ---------------------------------------------------------------------------------------------
+// Statistics
+
+TEST(SignTest, KnownBinomialTails) {
+  // 9 up, 1 down: 2 (C(10,0) + C(10,1)) / 2^10 = 22 / 1024.
+  EXPECT_NEAR(stats::sign_test(9, 1).p_value, 22.0 / 1024.0, 1e-15);
+  EXPECT_NEAR(stats::sign_test(1, 9).p_value, 22.0 / 1024.0, 1e-15);
+  EXPECT_NEAR(stats::sign_test(0, 4).p_value, 2.0 / 16.0, 1e-15);
+  EXPECT_DOUBLE_EQ(stats::sign_test(5, 5).p_value, 1.0);
+  EXPECT_DOUBLE_EQ(stats::sign_test(0, 0).p_value, 1.0);
+  // 30 of 30 up: 2 / 2^30.
+  EXPECT_NEAR(stats::sign_test(30, 0).p_value / (2.0 / std::ldexp(1.0, 30)), 1.0, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Benchmark files
+
+TEST(BenchmarkFile, ReadsIterationsSkipsAggregatesAndConvertsUnits) {
+  const std::string json = R"({
+    "context": {"git_commit": "abc"},
+    "benchmarks": [
+      {"name": "A", "run_name": "A", "run_type": "iteration", "real_time": 2.0, "cpu_time": 1.5, "time_unit": "us"},
+      {"name": "B", "run_name": "B", "run_type": "iteration", "real_time": 3.0, "cpu_time": 3.0, "time_unit": "ms"},
+      {"name": "A", "run_name": "A", "run_type": "iteration", "real_time": 4.0, "cpu_time": 2.5, "time_unit": "us"},
+      {"name": "A_mean", "run_name": "A", "run_type": "aggregate", "aggregate_name": "mean", "real_time": 3.0,
+       "cpu_time": 2.0, "time_unit": "us"},
+      {"name": "C", "run_name": "C", "run_type": "iteration", "error_occurred": true, "error_message": "boom",
+       "real_time": 0, "cpu_time": 0, "time_unit": "ns"}
+    ]})";
+  const BenchmarkFile cpu = parse_benchmark_json(json, "f.json", TimeMetric::kCpuTime);
+  ASSERT_EQ(cpu.benchmarks.size(), 3u);
+  EXPECT_EQ(cpu.benchmarks[0].name, "A");
+  ASSERT_EQ(cpu.benchmarks[0].seconds.size(), 2u);
+  EXPECT_DOUBLE_EQ(cpu.benchmarks[0].seconds[0], 1.5e-6);
+  EXPECT_DOUBLE_EQ(cpu.benchmarks[0].seconds[1], 2.5e-6);
+  EXPECT_DOUBLE_EQ(cpu.benchmarks[1].seconds[0], 3e-3);
+  EXPECT_EQ(cpu.benchmarks[2].error, "boom");
+  EXPECT_TRUE(cpu.benchmarks[2].seconds.empty());
+  EXPECT_EQ(cpu.context.at("git_commit"), "abc");
+  const BenchmarkFile real = parse_benchmark_json(json, "f.json", TimeMetric::kRealTime);
+  EXPECT_DOUBLE_EQ(real.benchmarks[0].seconds[1], 4e-6);
+}
+
+TEST(BenchmarkFile, AggregatesOnlyIsMarked) {
+  const std::string json = R"({"benchmarks": [
+      {"name": "A_median", "run_name": "A", "run_type": "aggregate", "aggregate_name": "median",
+       "real_time": 1, "cpu_time": 1, "time_unit": "ns"}]})";
+  const BenchmarkFile f = parse_benchmark_json(json, "f.json", TimeMetric::kCpuTime);
+  ASSERT_EQ(f.benchmarks.size(), 1u);
+  EXPECT_TRUE(f.benchmarks[0].aggregates_only);
+  EXPECT_TRUE(f.benchmarks[0].seconds.empty());
+}
+
+TEST(BenchmarkFile, MalformedFilesNameTheProblem) {
+  auto message = [](const std::string& json) {
+    try {
+      parse_benchmark_json(json, "bad.json", TimeMetric::kCpuTime);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{"), message("{")) << "deterministic";
+  EXPECT_EQ(message("{").rfind("bad.json: not valid JSON", 0), 0u) << message("{");
+  EXPECT_EQ(message("[]"), "bad.json: not a Google Benchmark JSON file (no top-level object)");
+  EXPECT_EQ(message("{\"context\": {}}"),
+            "bad.json: not a Google Benchmark JSON file (no 'benchmarks' array)");
+  EXPECT_EQ(message(R"({"benchmarks": [{"real_time": 1}]})"), "bad.json: benchmarks[0]: no 'name'");
+  EXPECT_NE(
+      message(R"({"benchmarks": [{"name": "A", "cpu_time": -1, "time_unit": "ns"}]})").find("non-negative"),
+      std::string::npos);
+  EXPECT_NE(message(R"({"benchmarks": [{"name": "A", "cpu_time": 1, "time_unit": "ps"}]})")
+                .find("unknown time_unit"),
+            std::string::npos);
+  EXPECT_THROW(read_benchmark_file(kFixtures + "does-not-exist.json", TimeMetric::kCpuTime), Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Verdicts
+
+Verdict verdict_of(const std::vector<double>& base, const std::vector<double>& candidate,
+                   const CompareSettings& settings = {}) {
+  const BenchmarkComparison c = compare_benchmarks(file_with("B", base), file_with("B", candidate), settings);
+  EXPECT_EQ(c.rows.size(), 1u);
+  return c.rows.at(0).verdict;
+}
+
+TEST(Verdict, ClearSlowdownFailsAndClearSpeedupIsFaster) {
+  const BenchmarkComparison slow =
+      compare_benchmarks(file_with("B", kTen), file_with("B", scaled(kTen, 1.2)), {});
+  ASSERT_EQ(slow.rows.size(), 1u);
+  EXPECT_EQ(slow.rows[0].verdict, Verdict::kSlower);
+  EXPECT_EQ(slow.failures, 1u);
+  EXPECT_NEAR(slow.rows[0].ratio, 1.2, 1e-12);
+  // The two samples do not overlap: the exact p is the smallest possible, 2 / C(20, 10).
+  EXPECT_NEAR(slow.rows[0].p_value, 2.0 / 184756.0, 1e-15);
+  EXPECT_EQ(verdict_of(kTen, scaled(kTen, 0.8)), Verdict::kFaster);
+}
+
+TEST(Verdict, SmallSignificantChangeIsSame) {
+  // Shifted by 3%: significant (no overlap), but within the 5% threshold.
+  EXPECT_EQ(verdict_of(kTen, scaled(kTen, 1.03)), Verdict::kSame);
+  CompareSettings strict;
+  strict.defaults.threshold = 0.01;
+  EXPECT_EQ(verdict_of(kTen, scaled(kTen, 1.03), strict), Verdict::kSlower);
+}
+
+TEST(Verdict, LargeButInsignificantChangeIsNoisy) {
+  // Median up by ~10%, but the candidate's repetitions scatter from -30% to +60%.
+  const std::vector<double> noisy = {70, 80, 95, 100, 108, 112, 125, 135, 145, 160};
+  const BenchmarkComparison c = compare_benchmarks(file_with("B", kTen), file_with("B", noisy), {});
+  EXPECT_EQ(c.rows[0].verdict, Verdict::kNoisy);
+  EXPECT_GE(c.rows[0].p_value, 0.05);
+  EXPECT_GT(c.rows[0].ratio, 1.05);
+  EXPECT_EQ(c.failures, 0u);
+}
+
+TEST(Verdict, TooFewRepetitionsCannotPassSilently) {
+  EXPECT_EQ(stats::min_repetitions_for(0.05), 4u);
+  EXPECT_EQ(stats::min_repetitions_for(0.01), 5u);
+  EXPECT_NEAR(stats::smallest_p_value(3, 3), 0.1, 1e-15);
+  EXPECT_NEAR(stats::smallest_p_value(4, 4), 2.0 / 70.0, 1e-15);
+  // Even a 3x slowdown cannot be tested from 3 repetitions.
+  const BenchmarkComparison c =
+      compare_benchmarks(file_with("B", {100, 101, 102}), file_with("B", {300, 301, 302}), {});
+  EXPECT_EQ(c.rows[0].verdict, Verdict::kTooFew);
+  EXPECT_EQ(c.untestable, 1u);
+  EXPECT_EQ(c.failures, 0u);
+  EXPECT_NE(c.rows[0].note.find("at least 4"), std::string::npos) << c.rows[0].note;
+  // With 4 each, the same slowdown fails.
+  EXPECT_EQ(verdict_of({100, 101, 102, 103}, {300, 301, 302, 303}), Verdict::kSlower);
+}
+
+TEST(Verdict, ErrorsAndOneSidedBenchmarks) {
+  BenchmarkFile base = file_with("A", kTen);
+  base.benchmarks.push_back(file_with("Gone", kTen).benchmarks[0]);
+  BenchmarkFile candidate = file_with("A", kTen);
+  candidate.benchmarks[0].error = "initial solve failed";
+  candidate.benchmarks[0].seconds.clear();
+  candidate.benchmarks.push_back(file_with("Added", kTen).benchmarks[0]);
+  const BenchmarkComparison c = compare_benchmarks(base, candidate, {});
+  ASSERT_EQ(c.rows.size(), 3u);
+  EXPECT_EQ(c.rows[0].verdict, Verdict::kError);
+  EXPECT_EQ(c.rows[1].verdict, Verdict::kOnlyBase);
+  EXPECT_EQ(c.rows[2].verdict, Verdict::kOnlyNew);
+  EXPECT_EQ(c.untestable, 1u);
+  EXPECT_EQ(c.failures, 0u);
+}
+
+TEST(Verdict, OverridesApplyPerBenchmark) {
+  CompareSettings s;
+  s.overrides.push_back({"BM_Sweep*", 0.5, std::nullopt});
+  s.overrides.push_back({"BM_*", 0.01, 0.01});
+  EXPECT_DOUBLE_EQ(s.rule_for("BM_SweepQuick/1").threshold, 0.5);
+  EXPECT_DOUBLE_EQ(s.rule_for("BM_SweepQuick/1").alpha, 0.05)
+      << "first match wins, unset fields keep defaults";
+  EXPECT_DOUBLE_EQ(s.rule_for("BM_WarmSolve").threshold, 0.01);
+  EXPECT_DOUBLE_EQ(s.rule_for("other").threshold, 0.05);
+  BenchmarkFile base = file_with("BM_SweepQuick/1", kTen),
+                candidate = file_with("BM_SweepQuick/1", scaled(kTen, 1.2));
+  EXPECT_EQ(compare_benchmarks(base, candidate, s).rows[0].verdict, Verdict::kSame);
+}
+
+TEST(Glob, Matches) {
+  EXPECT_TRUE(glob_match("*", ""));
+  EXPECT_TRUE(glob_match("BM_*/10", "BM_WarmSolve/orbital/lqr/10"));
+  EXPECT_FALSE(glob_match("BM_*/10", "BM_WarmSolve/orbital/lqr/100"));
+  EXPECT_TRUE(glob_match("a?c", "abc"));
+  EXPECT_FALSE(glob_match("a?c", "ac"));
+  EXPECT_TRUE(glob_match("*a*b*", "xxaxxbxx"));
+  EXPECT_FALSE(glob_match("abc", "abcd"));
+}
+
+TEST(DurationFormat, PicksUnits) {
+  EXPECT_EQ(format_duration(812e-9), "812 ns");
+  EXPECT_EQ(format_duration(1.74e-3), "1.74 ms");
+  EXPECT_EQ(format_duration(12.34), "12.3 s");
+  EXPECT_EQ(format_duration(std::nan("")), "n/a");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Settings file
+
+TEST(CompareSettingsFile, ParsesEveryKey) {
+  const CompareSettings s = parse_compare_settings(R"(
+threshold = 0.1
+alpha = 0.01
+metric = "real_time"
+[results]
+rtol = 1e-3
+atol = 0.0
+gate_timings = false
+[[override]]
+pattern = "BM_Sweep*"
+threshold = 0.2
+)",
+                                                   "gate.toml");
+  EXPECT_DOUBLE_EQ(s.defaults.threshold, 0.1);
+  EXPECT_DOUBLE_EQ(s.defaults.alpha, 0.01);
+  EXPECT_EQ(s.metric, TimeMetric::kRealTime);
+  EXPECT_DOUBLE_EQ(s.rtol, 1e-3);
+  EXPECT_DOUBLE_EQ(s.atol, 0.0);
+  EXPECT_FALSE(s.gate_timings);
+  ASSERT_EQ(s.overrides.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.rule_for("BM_SweepQuick").threshold, 0.2);
+  EXPECT_DOUBLE_EQ(s.rule_for("BM_SweepQuick").alpha, 0.01);
+}
+
+TEST(CompareSettingsFile, MistakesNameFileLineAndColumn) {
+  auto message = [](const std::string& text) {
+    try {
+      parse_compare_settings(text, "gate.toml");
+    } catch (const SuiteError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(
+      message("treshold = 0.1"),
+      "gate.toml:1:1: unknown key 'treshold' (valid keys: alpha, metric, override, results, threshold)");
+  EXPECT_EQ(message("\nthreshold = -0.1"),
+            "gate.toml:2:13: 'threshold' = -0.1 must lie in [0, 10) (a relative slowdown, 0.05 = 5%)");
+  EXPECT_EQ(message("alpha = 1.5"), "gate.toml:1:9: 'alpha' = 1.5 must lie in (0, 1)");
+  EXPECT_EQ(message("alpha = \"x\""), "gate.toml:1:9: 'alpha' must be a number");
+  EXPECT_EQ(message("threshold = nan"), "gate.toml:1:13: 'threshold' must be finite");
+  EXPECT_EQ(message("metric = \"wall\""),
+            "gate.toml:1:10: unknown time metric 'wall' (expected real_time or cpu_time)");
+  EXPECT_EQ(message("[results]\nrtol = -1"), "gate.toml:2:8: 'results.rtol' = -1 must not be negative");
+  EXPECT_EQ(message("[[override]]\nthreshold = 0.1"), "gate.toml:1:1: 'override[0]' has no 'pattern'");
+  EXPECT_EQ(message("[[override]]\npattern = \"A\""),
+            "gate.toml:1:1: 'override[0]' sets neither 'threshold' nor 'alpha'");
+  EXPECT_EQ(message("threshold = ").rfind("gate.toml:1:", 0), 0u) << message("threshold = ");
+  EXPECT_THROW(read_compare_settings(kFixtures + "missing.toml"), SuiteError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// results.csv
+
+TEST(FieldsAgree, ToleranceTextAndSpecialValues) {
+  EXPECT_TRUE(fields_agree("converged", "converged", 0, 0));
+  EXPECT_FALSE(fields_agree("converged", "diverged", 1, 1));
+  EXPECT_TRUE(fields_agree("1", "1.0000001", 1e-6, 0));
+  EXPECT_FALSE(fields_agree("1", "1.00001", 1e-6, 0));
+  EXPECT_TRUE(fields_agree("0", "1e-10", 0, 1e-9));
+  EXPECT_TRUE(fields_agree("nan", "nan", 0, 0));
+  EXPECT_FALSE(fields_agree("nan", "1", 1, 1));
+  EXPECT_FALSE(fields_agree("inf", "1e308", 1, 1));
+  EXPECT_FALSE(fields_agree("", "0", 1, 1)) << "not available is not zero";
+}
+
+TEST(ResultsComparison, IdenticalFilesAgree) {
+  const CsvTable base = read_csv_file(kFixtures + "results_base.csv");
+  const ResultsComparison c = compare_results(base, base, {});
+  EXPECT_EQ(c.rows_compared, base.rows.size());
+  EXPECT_TRUE(c.differences.empty());
+  EXPECT_EQ(c.timing_failures, 0u);
+  EXPECT_FALSE(c.timings.empty());
+  for (const auto& t : c.timings) EXPECT_EQ(t.verdict, Verdict::kSame) << t.column;
+}
+
+TEST(ResultsComparison, ChangedResultIsReportedWithItsRow) {
+  const CsvTable base = read_csv_file(kFixtures + "results_base.csv");
+  const CsvTable changed = read_csv_file(kFixtures + "results_changed.csv");
+  const ResultsComparison c = compare_results(base, changed, {});
+  ASSERT_EQ(c.differences.size(), 1u);
+  EXPECT_EQ(c.differences[0].column, "closed_loop_cost");
+  EXPECT_EQ(c.differences[0].scenario_id, base.rows[2][base.require_column("scenario_id")]);
+  EXPECT_EQ(c.differences[0].where,
+            kFixtures + "results_base.csv:4 vs " + kFixtures + "results_changed.csv:4");
+  EXPECT_EQ(c.timing_failures, 0u);
+  // A loose enough tolerance accepts the 0.1% change.
+  CompareSettings loose;
+  loose.rtol = 1e-2;
+  EXPECT_TRUE(compare_results(base, changed, loose).differences.empty());
+}
+
+TEST(ResultsComparison, SlowerTimingsAreCaughtByRatio) {
+  const CsvTable base = read_csv_file(kFixtures + "results_base.csv");
+  const CsvTable slower = read_csv_file(kFixtures + "results_slower.csv");
+  const ResultsComparison c = compare_results(base, slower, {});
+  EXPECT_TRUE(c.differences.empty()) << "timings are not results";
+  ASSERT_FALSE(c.timings.empty());
+  for (const auto& t : c.timings) {
+    EXPECT_EQ(t.verdict, Verdict::kSlower) << t.column;
+    EXPECT_NEAR(t.median_ratio, 1.3, 1e-9) << t.column;
+    EXPECT_NEAR(t.p_value, 2.0 / std::ldexp(1.0, static_cast<int>(t.pairs)), 1e-12) << t.column;
+  }
+  EXPECT_EQ(c.timing_failures, c.timings.size());
+}
+
+TEST(ResultsComparison, MissingRowsAndColumnsAreDifferences) {
+  const CsvTable base = read_csv_string("scenario_id,cost,time_s\na,1,0.1\nb,2,0.2\n", "base.csv");
+  const CsvTable candidate = read_csv_string("scenario_id,cost,extra\na,1,x\nc,3,y\n", "new.csv");
+  const ResultsComparison c = compare_results(base, candidate, {});
+  // Column 'extra' only in new, row b only in base, row c only in new; time_s is a timing column
+  // missing from new, which is not a result difference.
+  ASSERT_EQ(c.differences.size(), 3u);
+  EXPECT_EQ(c.differences[0].column, "extra");
+  EXPECT_EQ(c.differences[1].scenario_id, "b");
+  EXPECT_EQ(c.differences[1].where, "base.csv:3");
+  EXPECT_EQ(c.differences[2].scenario_id, "c");
+  EXPECT_EQ(c.differences[2].where, "new.csv:3");
+  EXPECT_THROW(compare_results(read_csv_string("scenario_id\na\na\n", "dup.csv"), base, {}), Error);
+  EXPECT_THROW(compare_results(read_csv_string("id\na\n", "noid.csv"), base, {}), Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The CLI on the fixtures: the exit codes CI relies on.
+
+int compare_exit(const std::string& base, const std::string& candidate, const std::string& flags = "") {
+  return test::run_command(test::tcbench_binary() + " compare " + kFixtures + base + " " + kFixtures +
+                           candidate + " " + flags)
+      .exit_code;
+}
+
+TEST(CompareCli, ExitCodesOnFixtures) {
+  EXPECT_EQ(compare_exit("base.json", "base.json"), 0);
+  EXPECT_EQ(compare_exit("base.json", "same.json"), 0) << "identical distributions pass";
+  EXPECT_EQ(compare_exit("base.json", "slower.json"), 1) << "a 20% slowdown fails";
+  EXPECT_EQ(compare_exit("base.json", "slower.json", "--threshold 0.25"), 0)
+      << "unless the threshold allows it";
+  EXPECT_EQ(compare_exit("base.json", "noisy.json"), 0) << "a noisy pair is not flagged";
+  EXPECT_EQ(compare_exit("base.json", "few.json"), 2) << "too few repetitions is not a pass";
+  EXPECT_EQ(compare_exit("results_base.csv", "results_base.csv"), 0);
+  EXPECT_EQ(compare_exit("results_base.csv", "results_changed.csv"), 1);
+  EXPECT_EQ(compare_exit("results_base.csv", "results_slower.csv"), 1);
+  EXPECT_EQ(compare_exit("results_base.csv", "results_slower.csv", "--no-timing-gate"), 0);
+  EXPECT_EQ(compare_exit("base.json", "results_base.csv"), 2) << "different kinds";
+  EXPECT_EQ(compare_exit("base.json", "missing.json"), 2);
+  EXPECT_EQ(compare_exit("base.json", "same.json", "--alpha 2"), 2);
+  EXPECT_EQ(compare_exit("base.json", "same.json", "--metric wall"), 2);
+}
+
+TEST(CompareCli, PrintsAMarkdownTableAndNamesTheVerdicts) {
+  const auto r = test::run_command(test::tcbench_binary() + " compare " + kFixtures + "base.json " +
+                                   kFixtures + "slower.json");
+  EXPECT_NE(r.out.find("**FAIL**"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| `BM_WarmSolve/orbital/lqr/10` |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("**slower**"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| same"), std::string::npos) << r.out;
+  const auto few = test::run_command(
+      test::tcbench_binary() + " compare " + kFixtures + "base.json " + kFixtures + "few.json", true);
+  EXPECT_NE(few.out.find("could not be tested"), std::string::npos) << few.out;
+  EXPECT_NE(few.out.find("`--benchmark_repetitions=N`, N >= 4"), std::string::npos) << few.out;
+}
+
+TEST(CompareCli, SettingsFileOverridesThreshold) {
+  const auto dir = std::filesystem::temp_directory_path() / "tcbench-compare-test";
+  std::filesystem::create_directories(dir);
+  const auto config = (dir / "gate.toml").string();
+  std::ofstream(config) << "[[override]]\npattern = \"BM_WarmSolve/*\"\nthreshold = 0.3\n";
+  EXPECT_EQ(compare_exit("base.json", "slower.json", "--config " + config), 0);
+  std::ofstream(config) << "threshold = -1\n";
+  const auto r = test::run_command(test::tcbench_binary() + " compare " + kFixtures + "base.json " +
+                                       kFixtures + "slower.json --config " + config,
+                                   true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find(config + ":1:13:"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tcbench

@@ -1,0 +1,153 @@
+// tcbench compare BASE NEW: the CI gate. Two Google Benchmark JSON files -> per-benchmark median ratio,
+// Mann-Whitney p and verdict; two results.csv files -> result columns to tolerance, timing columns by
+// ratio. Prints Markdown; exit 1 on a significant slowdown over the threshold or on changed results,
+// 2 when benchmarks could not be tested (too few repetitions) or on bad input.
+#include <fmt/format.h>
+
+#include <cctype>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "tcbench/compare/benchmark_comparison.hpp"
+#include "tcbench/compare/compare_settings.hpp"
+#include "tcbench/compare/results_comparison.hpp"
+#include "tcbench/error.hpp"
+#include "tcbench/report/csv.hpp"
+
+namespace tcbench::cli {
+namespace {
+
+enum class FileKind { kBenchmarkJson, kResultsCsv };
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(fmt::format("{}: cannot read file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// JSON when the first non-blank byte opens an object; a results.csv starts with its header.
+FileKind kind_of(const std::string& text) {
+  for (const char c : text) {
+    if (std::isspace(static_cast<unsigned char>(c)) != 0) continue;
+    return c == '{' ? FileKind::kBenchmarkJson : FileKind::kResultsCsv;
+  }
+  return FileKind::kResultsCsv;  // empty: the CSV reader names the problem
+}
+
+std::string context_line(const char* side, const BenchmarkFile& f) {
+  auto field = [&](const char* key) {
+    const auto it = f.context.find(key);
+    return it != f.context.end() && it->is_string() ? it->get<std::string>() : std::string("?");
+  };
+  std::string commit = field("git_commit");
+  if (commit.size() > 12) commit.resize(12);
+  return fmt::format("* {}: `{}` (commit {}, {} build, {}, {})\n", side, f.path, commit, field("build_type"),
+                     field("cpu_model"), field("date"));
+}
+
+}  // namespace
+
+Runner add_compare_command(CLI::App& app) {
+  struct Args {
+    std::string base, candidate, config, metric, out;
+    std::optional<double> threshold, alpha, rtol, atol;
+    std::size_t max_differences = 50;
+    bool no_timing_gate = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "compare", "Compare two Google Benchmark JSON files (the performance gate) or two results.csv files");
+  cmd->add_option("base", a->base, "Baseline: benchmark JSON or results.csv")->required();
+  cmd->add_option("new", a->candidate, "Candidate of the same kind")->required();
+  cmd->add_option("--config", a->config,
+                  "TOML file with threshold, alpha, metric, [results] and [[override]]");
+  cmd->add_option("--threshold", a->threshold,
+                  "Relative median slowdown that may fail the gate (default 0.05)");
+  cmd->add_option("--alpha", a->alpha, "Significance level of the test (default 0.05)");
+  cmd->add_option("--metric", a->metric, "Benchmark time: cpu_time (default) or real_time");
+  cmd->add_option("--rtol", a->rtol, "Relative tolerance for result columns of results.csv (default 1e-6)");
+  cmd->add_option("--atol", a->atol, "Absolute tolerance for result columns of results.csv (default 1e-9)");
+  cmd->add_option("--max-differences", a->max_differences, "Differing fields listed at most (default 50)");
+  cmd->add_option("--out", a->out, "Also write the Markdown to this file");
+  cmd->add_flag(
+      "--no-timing-gate", a->no_timing_gate,
+      "results.csv: report the timing columns but fail only on changed results (e.g. across machines)");
+  return [a] {
+    CompareSettings settings;
+    if (!a->config.empty()) settings = read_compare_settings(a->config, settings);
+    if (a->threshold) {
+      if (!(*a->threshold >= 0.0 && *a->threshold < 10.0))
+        throw UsageError("--threshold must lie in [0, 10)");
+      settings.defaults.threshold = *a->threshold;
+    }
+    if (a->alpha) {
+      if (!(*a->alpha > 0.0 && *a->alpha < 1.0)) throw UsageError("--alpha must lie in (0, 1)");
+      settings.defaults.alpha = *a->alpha;
+    }
+    if (!a->metric.empty()) {
+      try {
+        settings.metric = parse_time_metric(a->metric);
+      } catch (const Error& e) {
+        throw UsageError(fmt::format("--metric: {}", e.what()));
+      }
+    }
+    if (a->rtol) {
+      if (!(*a->rtol >= 0.0)) throw UsageError("--rtol must not be negative");
+      settings.rtol = *a->rtol;
+    }
+    if (a->atol) {
+      if (!(*a->atol >= 0.0)) throw UsageError("--atol must not be negative");
+      settings.atol = *a->atol;
+    }
+    if (a->no_timing_gate) settings.gate_timings = false;
+    const std::string base_text = read_text(a->base), new_text = read_text(a->candidate);
+    const FileKind kind = kind_of(base_text);
+    if (kind != kind_of(new_text)) {
+      throw UsageError(fmt::format("{} and {} are not of the same kind (benchmark JSON vs results.csv)",
+                                   a->base, a->candidate));
+    }
+    std::string markdown;
+    int status = kExitOk;
+    std::string untested_message;
+    if (kind == FileKind::kBenchmarkJson) {
+      const BenchmarkFile base = parse_benchmark_json(base_text, a->base, settings.metric);
+      const BenchmarkFile candidate = parse_benchmark_json(new_text, a->candidate, settings.metric);
+      const BenchmarkComparison c = compare_benchmarks(base, candidate, settings);
+      markdown = "## tcbench compare: benchmarks\n\n" + context_line("base", base) +
+                 context_line("new", candidate) + "\n" + render_benchmark_comparison(c, settings);
+      if (c.failures > 0) {
+        status = kExitFailure;
+      } else if (c.untestable > 0) {
+        status = kExitUsage;
+        untested_message = fmt::format(
+            "{} of {} benchmarks could not be tested (too few repetitions or errors; see the notes above): "
+            "the "
+            "gate neither passes nor fails",
+            c.untestable, c.rows.size());
+      }
+    } else {
+      const CsvTable base = read_csv_string(base_text, a->base);
+      const CsvTable candidate = read_csv_string(new_text, a->candidate);
+      const ResultsComparison c = compare_results(base, candidate, settings);
+      markdown =
+          fmt::format("## tcbench compare: results\n\n* base: `{}`\n* new: `{}`\n\n", a->base, a->candidate) +
+          render_results_comparison(c, settings, a->max_differences);
+      if (!c.differences.empty() || (c.timing_failures > 0 && settings.gate_timings)) status = kExitFailure;
+    }
+    fmt::print("{}", markdown);
+    std::fflush(stdout);
+    if (!a->out.empty()) {
+      std::ofstream out(a->out, std::ios::binary);
+      out << markdown;
+      if (!out) throw UsageError(fmt::format("{}: cannot write file", a->out));
+    }
+    if (!untested_message.empty()) fmt::print(stderr, "tcbench: {}\n", untested_message);
+    return status;
+  };
+}
+
+}  // namespace tcbench::cli
