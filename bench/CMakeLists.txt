@@ -1,8 +1,9 @@
 find_package(benchmark REQUIRED)
-# One executable per bench/<unit>_benchmark.cpp (Google Benchmark).
+# One executable, bench/tcbench_benchmarks, from every bench/*_benchmark.cpp plus benchmark_main.cpp
+# (which adds the environment to the JSON context): one run gives one JSON file, and one baseline per
+# machine (bench/baselines/) covers every benchmark.
 file(GLOB TCBENCH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
-foreach(source ${TCBENCH_BENCH_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE tcbench::core benchmark::benchmark tcbench_warnings)
-endforeach()
+add_executable(tcbench_benchmarks ${TCBENCH_BENCH_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_main.cpp)
+target_compile_definitions(tcbench_benchmarks PRIVATE TCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      TCBENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(tcbench_benchmarks PRIVATE tcbench::core benchmark::benchmark tcbench_warnings)
