@@ -54,4 +54,5 @@ BENCHMARK(BM_SweepQuick)
     ->Args({1, 2})
     ->Args({10, 1})
     ->Unit(benchmark::kSecond)
+    ->MeasureProcessCPUTime()  // the sweep's worker threads, not only the calling thread
     ->UseRealTime();

@@ -80,7 +80,10 @@ void BM_AviTerminalCost(benchmark::State& state) {
 
 const bool registered = [] {
   for (const std::string strategy : {"avi", "adp-pi", "lqr-tail"}) {
+    // Training runs on TBB worker threads: CPU time is the whole process's, not the calling thread's.
     benchmark::RegisterBenchmark(("BM_Train/orbital/" + strategy).c_str(), BM_Train, strategy)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   }
   return true;
