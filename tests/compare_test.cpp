@@ -118,6 +118,25 @@ TEST(BenchmarkFile, MalformedFilesNameTheProblem) {
   EXPECT_THROW(read_benchmark_file(kFixtures + "does-not-exist.json", TimeMetric::kCpuTime), Error);
 }
 
+TEST(BenchmarkFile, DirectoryOfRoundsIsMerged) {
+  const auto dir = std::filesystem::temp_directory_path() / "tcbench-compare-rounds";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "round-002.json")
+      << R"({"context": {"n": 2}, "benchmarks": [{"name": "A", "cpu_time": 3, "time_unit": "s"}]})";
+  std::ofstream(dir / "round-001.json") << R"({"context": {"n": 1}, "benchmarks": [
+      {"name": "A", "cpu_time": 1, "time_unit": "s"}, {"name": "A", "cpu_time": 2, "time_unit": "s"}]})";
+  std::ofstream(dir / "notes.txt") << "not a benchmark file";
+  const BenchmarkFile merged = read_benchmark_files(dir.string(), TimeMetric::kCpuTime);
+  ASSERT_EQ(merged.benchmarks.size(), 1u);
+  EXPECT_EQ(merged.benchmarks[0].seconds, (std::vector<double>{1, 2, 3})) << "files in name order";
+  EXPECT_EQ(merged.context.at("n"), 1);
+  std::filesystem::remove(dir / "round-001.json");
+  std::filesystem::remove(dir / "round-002.json");
+  EXPECT_THROW(read_benchmark_files(dir.string(), TimeMetric::kCpuTime), Error) << "no .json files";
+  std::filesystem::remove_all(dir);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Verdicts
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -61,7 +62,8 @@ Runner add_compare_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "compare", "Compare two Google Benchmark JSON files (the performance gate) or two results.csv files");
-  cmd->add_option("base", a->base, "Baseline: benchmark JSON or results.csv")->required();
+  cmd->add_option("base", a->base, "Baseline: benchmark JSON (or a directory of them), or results.csv")
+      ->required();
   cmd->add_option("new", a->candidate, "Candidate of the same kind")->required();
   cmd->add_option("--config", a->config,
                   "TOML file with threshold, alpha, metric, [results] and [[override]]");
@@ -104,7 +106,11 @@ Runner add_compare_command(CLI::App& app) {
       settings.atol = *a->atol;
     }
     if (a->no_timing_gate) settings.gate_timings = false;
-    const std::string base_text = read_text(a->base), new_text = read_text(a->candidate);
+    // A directory stands for the JSON files of several runs (tools/bench-compare.sh --against).
+    const bool base_dir = std::filesystem::is_directory(a->base);
+    const bool new_dir = std::filesystem::is_directory(a->candidate);
+    const std::string base_text = base_dir ? "{" : read_text(a->base);
+    const std::string new_text = new_dir ? "{" : read_text(a->candidate);
     const FileKind kind = kind_of(base_text);
     if (kind != kind_of(new_text)) {
       throw UsageError(fmt::format("{} and {} are not of the same kind (benchmark JSON vs results.csv)",
@@ -114,8 +120,10 @@ Runner add_compare_command(CLI::App& app) {
     int status = kExitOk;
     std::string untested_message;
     if (kind == FileKind::kBenchmarkJson) {
-      const BenchmarkFile base = parse_benchmark_json(base_text, a->base, settings.metric);
-      const BenchmarkFile candidate = parse_benchmark_json(new_text, a->candidate, settings.metric);
+      const BenchmarkFile base = base_dir ? read_benchmark_files(a->base, settings.metric)
+                                          : parse_benchmark_json(base_text, a->base, settings.metric);
+      const BenchmarkFile candidate = new_dir ? read_benchmark_files(a->candidate, settings.metric)
+                                              : parse_benchmark_json(new_text, a->candidate, settings.metric);
       const BenchmarkComparison c = compare_benchmarks(base, candidate, settings);
       markdown = "## tcbench compare: benchmarks\n\n" + context_line("base", base) +
                  context_line("new", candidate) + "\n" + render_benchmark_comparison(c, settings);

@@ -1,6 +1,8 @@
 #include "tcbench/compare/benchmark_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -103,6 +105,44 @@ BenchmarkFile read_benchmark_file(const std::string& path, TimeMetric metric) {
   text << in.rdbuf();
   if (in.bad()) throw Error(fmt::format("{}: cannot read file", path));
   return parse_benchmark_json(text.str(), path, metric);
+}
+
+BenchmarkFile merge_benchmark_files(const std::vector<BenchmarkFile>& files, const std::string& name) {
+  if (files.empty()) throw Error(fmt::format("{}: no benchmark files to merge", name));
+  BenchmarkFile out;
+  out.path = name;
+  out.context = files.front().context;
+  std::map<std::string, std::size_t> index;
+  for (const BenchmarkFile& f : files) {
+    for (const BenchmarkSamples& s : f.benchmarks) {
+      const auto [it, inserted] = index.emplace(s.name, out.benchmarks.size());
+      if (inserted) {
+        out.benchmarks.push_back(s);
+        continue;
+      }
+      BenchmarkSamples& m = out.benchmarks[it->second];
+      m.seconds.insert(m.seconds.end(), s.seconds.begin(), s.seconds.end());
+      if (m.error.empty()) m.error = s.error;
+      m.aggregates_only = m.seconds.empty() && (m.aggregates_only || s.aggregates_only);
+    }
+  }
+  return out;
+}
+
+BenchmarkFile read_benchmark_files(const std::string& path, TimeMetric metric) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) return read_benchmark_file(path, metric);
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(path, ec)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      names.push_back(entry.path().string());
+  }
+  if (ec) throw Error(fmt::format("{}: cannot list directory ({})", path, ec.message()));
+  if (names.empty()) throw Error(fmt::format("{}: directory holds no .json files", path));
+  std::sort(names.begin(), names.end());
+  std::vector<BenchmarkFile> files;
+  for (const auto& n : names) files.push_back(read_benchmark_file(n, metric));
+  return merge_benchmark_files(files, path);
 }
 
 }  // namespace tcbench

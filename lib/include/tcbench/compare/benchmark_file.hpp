@@ -51,4 +51,11 @@ BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& s
 /// Reads and parses a file.
 BenchmarkFile read_benchmark_file(const std::string& path, TimeMetric metric);
 
+/// One file from several runs of the same benchmarks (e.g. the rounds of an interleaved A/B run):
+/// samples concatenated per benchmark in file order, the first file's context, path `name`.
+BenchmarkFile merge_benchmark_files(const std::vector<BenchmarkFile>& files, const std::string& name);
+
+/// read_benchmark_file for a file; for a directory, every `*.json` in it (sorted by name) merged.
+BenchmarkFile read_benchmark_files(const std::string& path, TimeMetric metric);
+
 }  // namespace tcbench
