@@ -84,6 +84,20 @@ TEST(BenchmarkFile, ReadsIterationsSkipsAggregatesAndConvertsUnits) {
   EXPECT_DOUBLE_EQ(real.benchmarks[0].seconds[1], 4e-6);
 }
 
+TEST(BenchmarkFile, RandomInterleavingIsPutBackInRegistrationOrder) {
+  const std::string json = R"({"benchmarks": [
+      {"name": "B", "family_index": 1, "per_family_instance_index": 0, "cpu_time": 1, "time_unit": "ns"},
+      {"name": "A/2", "family_index": 0, "per_family_instance_index": 1, "cpu_time": 1, "time_unit": "ns"},
+      {"name": "A/1", "family_index": 0, "per_family_instance_index": 0, "cpu_time": 1, "time_unit": "ns"},
+      {"name": "B", "family_index": 1, "per_family_instance_index": 0, "cpu_time": 2, "time_unit": "ns"}]})";
+  const BenchmarkFile f = parse_benchmark_json(json, "f.json", TimeMetric::kCpuTime);
+  ASSERT_EQ(f.benchmarks.size(), 3u);
+  EXPECT_EQ(f.benchmarks[0].name, "A/1");
+  EXPECT_EQ(f.benchmarks[1].name, "A/2");
+  EXPECT_EQ(f.benchmarks[2].name, "B");
+  EXPECT_EQ(f.benchmarks[2].seconds.size(), 2u);
+}
+
 TEST(BenchmarkFile, AggregatesOnlyIsMarked) {
   const std::string json = R"({"benchmarks": [
       {"name": "A_median", "run_name": "A", "run_type": "aggregate", "aggregate_name": "median",

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -72,6 +73,12 @@ BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& s
     std::string name = string_field(entry, "run_name");
     if (name.empty()) name = string_field(entry, "name");
     if (name.empty()) throw Error(where + ": no 'name'");
+    {
+      BenchmarkSamples& s = slot(name);
+      const auto family = entry.find("family_index"), instance = entry.find("per_family_instance_index");
+      if (family != entry.end() && family->is_number_integer()) s.family_index = family->get<long>();
+      if (instance != entry.end() && instance->is_number_integer()) s.instance_index = instance->get<long>();
+    }
     const std::string run_type = string_field(entry, "run_type");
     if (!run_type.empty() && run_type != "iteration") {
       BenchmarkSamples& s = slot(name);
@@ -94,6 +101,13 @@ BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& s
     const std::string unit = string_field(entry, "time_unit");
     s.seconds.push_back(time->get<double>() * unit_in_seconds(unit.empty() ? "ns" : unit, where));
     s.aggregates_only = false;
+  }
+  const bool ordered = std::all_of(file.benchmarks.begin(), file.benchmarks.end(),
+                                   [](const BenchmarkSamples& b) { return b.family_index >= 0; });
+  if (ordered) {
+    std::stable_sort(file.benchmarks.begin(), file.benchmarks.end(), [](const auto& a, const auto& b) {
+      return std::tie(a.family_index, a.instance_index) < std::tie(b.family_index, b.instance_index);
+    });
   }
   return file;
 }

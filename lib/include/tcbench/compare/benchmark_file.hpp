@@ -36,12 +36,17 @@ struct BenchmarkSamples {
   std::vector<double> seconds;   ///< one per repetition, per iteration
   std::string error;             ///< error_message of a failed entry, else empty
   bool aggregates_only = false;  ///< the file holds aggregates of this benchmark but no repetitions
+  /// Registration order (`family_index`, `per_family_instance_index`); -1 when the file has none.
+  long family_index = -1;
+  long instance_index = -1;
 };
 
 struct BenchmarkFile {
   std::string path;
-  nlohmann::json context;                    ///< the file's `context` object (empty object if absent)
-  std::vector<BenchmarkSamples> benchmarks;  ///< in order of first appearance
+  nlohmann::json context;  ///< the file's `context` object (empty object if absent)
+  /// In registration order when every entry carries `family_index` (random interleaving shuffles
+  /// the entries), else in order of first appearance.
+  std::vector<BenchmarkSamples> benchmarks;
 };
 
 /// Parses JSON text; messages name it `source_name`.
