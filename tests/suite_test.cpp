@@ -301,17 +301,17 @@ TEST(SuiteParse, FullSuiteParsesEveryKey) {
   const CurveSpec& c = spec.studies.curves[0];
   EXPECT_EQ(c.kind, "seed_horizon_vs_c");
   EXPECT_EQ(c.label, "fitted-B");
-  ASSERT_EQ(c.c.size(), 93U);  // 0.05, 0.06, ..., 0.97 including both ends
-  EXPECT_DOUBLE_EQ(c.c.front(), 0.05);
-  EXPECT_NEAR(c.c.back(), 0.97, 1e-12);
-  EXPECT_LE(c.c.back(), 0.97);
+  ASSERT_EQ(c.x.size(), 93U);  // 0.05, 0.06, ..., 0.97 including both ends
+  EXPECT_DOUBLE_EQ(c.x.front(), 0.05);
+  EXPECT_NEAR(c.x.back(), 0.97, 1e-12);
+  EXPECT_LE(c.x.back(), 0.97);
   EXPECT_DOUBLE_EQ(c.gamma, 24.4);
   EXPECT_DOUBLE_EQ(c.epsilon, 0.68);
   EXPECT_DOUBLE_EQ(c.vbar, 50.5);
   EXPECT_THAT(c.readings, ElementsAre(horizon::Reading::kB));
   const CurveSpec& c2 = spec.studies.curves[1];
   EXPECT_EQ(c2.label, "seed_horizon_vs_c");  // defaults to the kind
-  EXPECT_THAT(c2.c, ElementsAre(0.0, 0.5));
+  EXPECT_THAT(c2.x, ElementsAre(0.0, 0.5));
   EXPECT_THAT(c2.readings, ElementsAre(horizon::Reading::kA, horizon::Reading::kB));
 
   // 6 states x 3 horizons + 5 states x 3 horizons, x 2 terminals x 2 solver profiles.
@@ -854,7 +854,8 @@ TEST(SuiteErrors, Studies) {
       parse_error(curve + "c = [0.5]\nreading = \"bth\"\n"),
       "t.toml:20:11: 'studies.curve[0].reading' must be one of A, B, both, got 'bth' (did you mean 'both'?)");
   EXPECT_EQ(parse_error(head + "[[studies.curve]]\nkind = \"seed_horizon\"\n"),
-            "t.toml:15:8: 'studies.curve[0].kind' must be one of seed_horizon_vs_c, got 'seed_horizon'");
+            "t.toml:15:8: 'studies.curve[0].kind' must be one of seed_horizon_vs_c, ka_horizon_vs_tail, got "
+            "'seed_horizon'");
   EXPECT_EQ(
       parse_error(
           head +
@@ -863,6 +864,105 @@ TEST(SuiteErrors, Studies) {
   EXPECT_EQ(parse_error(head + "[studies.curve]\nkind = \"seed_horizon_vs_c\"\n"),
             "t.toml:14:1: 'studies.curve' must be an array of tables: write [[studies.curve]], not "
             "[studies.curve]");
+}
+
+TEST(SuiteParse, TerminalHorizonsCurvesFromCertificatesAndReport) {
+  const std::string text = std::string(kStudiesHead) +
+                           R"([[studies.curve]]
+kind = "ka_horizon_vs_tail"
+label = "ka"
+tail = { from = 0, to = 14, step = 7 }
+C = 3.66
+rho = 0.91
+epsilon = 0.5
+vbar = 50.5
+[[studies.curve]]
+kind = "seed_horizon_vs_c"
+label = "own"
+c = [0.1]
+certificate = { system = "orbital", terminal = "none" }
+[report]
+notes = "../tests/CMakeLists.txt"
+trajectory_files = "figures"
+[[report.trajectories]]
+label = "f"
+system = "orbital"
+horizon = 5
+)";
+  const std::string path = std::string(TCBENCH_SOURCE_DIR) + "/suites/t.toml";
+  const SuiteSpec spec = parse_suite_string(text, path);
+  ASSERT_EQ(spec.studies.curves.size(), 2U);
+  // Theory §4.4: C = 3.66, rho = 0.91, eps = 0.5, vbar = 50.5 gives 262 at M = 0 and 210 for M >= 14.
+  const CurveTable ka = evaluate_curve(spec.studies.curves[0]);
+  EXPECT_THAT(ka.header, ElementsAre("tail", "horizon"));
+  ASSERT_EQ(ka.rows.size(), 3U);
+  EXPECT_THAT(ka.rows[0], ElementsAre(0.0, 262.0));
+  EXPECT_THAT(ka.rows[2], ElementsAre(14.0, 210.0));
+  // From a certificate: the constants come from the map; the theory §5.4 reading-B row gives 127; reading
+  // A with the same inputs: N_0 = ceil((50.5 - 24.4 * 0.68) / 0.68) = 50, gamma_vbar = 50.5 / 0.68 =
+  // 74.26, ln(74.26) / ln(24.4 / 23.4) = 102.9, so 50 + 103 = 153.
+  const CurveSpec& own = spec.studies.curves[1];
+  ASSERT_TRUE(own.certificate.has_value());
+  EXPECT_EQ(own.certificate->terminal, "none");
+  const CurveTable t = evaluate_curve(own, {{"gamma", 24.4}, {"epsilon", 0.68}, {"vbar", 50.5}});
+  EXPECT_THAT(t.header, ElementsAre("c", "horizon_a", "horizon_b"));
+  EXPECT_THAT(t.rows.at(0), ElementsAre(0.1, 153.0, 127.0));
+  EXPECT_THROW((void)evaluate_curve(own, {{"gamma", 24.4}}), Error);
+  // The notes file is read relative to the suite file.
+  EXPECT_EQ(spec.report.notes_path, "../tests/CMakeLists.txt");
+  EXPECT_NE(spec.report.notes_text.find("gtest"), std::string::npos);
+  ASSERT_EQ(spec.report.trajectories.size(), 1U);
+  EXPECT_THAT(spec.report.trajectories[0].terminals, ElementsAre("none"));
+  // Only the figures' closed loops keep a trajectory file.
+  EXPECT_FALSE(spec.report.all_trajectory_files);
+  EXPECT_TRUE(spec.report.shows("orbital", "none", 5, 0));
+  EXPECT_FALSE(spec.report.shows("orbital", "none", 6, 0));
+  EXPECT_FALSE(spec.report.shows("orbital", "lqr", 5, 0));
+
+  // A terminal's own horizons replace the system's for that terminal only.
+  const SuiteSpec grid = parse_suite_string(R"([suite]
+name = "t"
+[[system]]
+name = "orbital"
+initial_states = [[0.1, 0, 0, 0], [0.2, 0, 0, 0]]
+horizons = [5, 6, 7]
+[[terminal]]
+name = "none"
+[[terminal]]
+name = "lqr"
+horizons = [40]
+)",
+                                            "t.toml");
+  EXPECT_EQ(count_scenarios(grid), 2U * 3U + 2U * 1U);
+  const std::vector<Scenario> scenarios = expand(grid);
+  ASSERT_EQ(scenarios.size(), 8U);
+  EXPECT_EQ(scenarios[6].terminal_label, "lqr");
+  EXPECT_EQ(scenarios[6].horizon, 40);
+  EXPECT_EQ(scenarios[7].horizon, 40);
+}
+
+TEST(SuiteErrors, CurvesFromCertificatesAndReport) {
+  const std::string head(kStudiesHead);
+  EXPECT_EQ(parse_error(head + "[[studies.curve]]\nkind = \"seed_horizon_vs_c\"\nc = [0.1]\n"
+                               "certificate = { system = \"orbital\", terminal = \"nne\" }\n"),
+            "t.toml:17:48: unknown terminal label 'nne' (did you mean 'none'?)");
+  EXPECT_EQ(
+      parse_error(head + "[[studies.curve]]\nkind = \"seed_horizon_vs_c\"\nc = [0.1]\n"
+                         "certificate = { system = \"orbital\", terminal = \"none\" }\ngamma = 2\n"),
+      "t.toml:18:9: 'studies.curve[0].gamma' comes from the certificate; give either 'certificate' or the "
+      "constants, not both");
+  EXPECT_EQ(parse_error(head + "[[studies.curve]]\nkind = \"ka_horizon_vs_tail\"\ntail = [14]\nC = 3.66\n"
+                               "rho = 1.0\nepsilon = 0.5\nvbar = 50\n"),
+            "t.toml:18:7: 'studies.curve[0].rho' must lie in (0, 1), got 1");
+  EXPECT_EQ(parse_error(head + "[[studies.curve]]\nkind = \"ka_horizon_vs_tail\"\ntail = [-1]\n"),
+            "t.toml:16:9: 'studies.curve[0].tail[0]' must be >= 0, got -1");
+  EXPECT_EQ(parse_error(head + "[report]\nnotes = \"no-such-file.md\"\n"),
+            "t.toml:15:9: 'report.notes': cannot read 'no-such-file.md'");
+  EXPECT_EQ(parse_error(head + "[[report.trajectories]]\nlabel = \"f\"\nsystem = \"orbital\"\nhorizon = 6\n"),
+            "t.toml:17:11: terminal 'none' does not run system 'orbital' at horizon 6");
+  EXPECT_EQ(parse_error(head + "[[report.trajectories]]\nlabel = \"f\"\nsystem = \"orbital\"\nhorizon = 5\n"
+                               "terminals = [\"lqr\"]\n"),
+            "t.toml:18:14: unknown terminal label 'lqr' (valid: none)");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -62,13 +62,16 @@ void write_file(const fs::path& path, const std::string& text) {
 
 MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::string& out) {
   if (inputs.empty()) throw Error("merge: no input directories");
-  KeyedRows results, certificates;
+  KeyedRows results, certificates, quadratic_parts;
   for (const auto& dir : inputs) {
     const fs::path d(dir);
     if (!fs::exists(d / "results.csv")) throw Error(fmt::format("{}: no results.csv here", dir));
     results.add(read_csv_file((d / "results.csv").string()), {"scenario_id"});
     if (fs::exists(d / "certificates.csv")) {
       certificates.add(read_csv_file((d / "certificates.csv").string()), {"system", "terminal"});
+    }
+    if (fs::exists(d / "quadratic_parts.csv")) {
+      quadratic_parts.add(read_csv_file((d / "quadratic_parts.csv").string()), {"system", "terminal", "row"});
     }
   }
   std::error_code ec;
@@ -100,6 +103,11 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
     for (auto& [key, value] : certificates.rows) certs += csv_line(value.first);
     write_file(fs::path(out) / "certificates.csv", certs);
   }
+  if (!quadratic_parts.header.empty()) {
+    std::string parts = csv_line(quadratic_parts.header);
+    for (auto& [key, value] : quadratic_parts.rows) parts += csv_line(value.first);
+    write_file(fs::path(out) / "quadratic_parts.csv", parts);
+  }
   for (const auto& dir : inputs) {
     const fs::path traj = fs::path(dir) / "trajectories";
     if (!fs::exists(traj)) continue;
@@ -112,7 +120,7 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
       fs::copy(curves, fs::path(out) / "curves",
                fs::copy_options::overwrite_existing | fs::copy_options::recursive);
   }
-  for (const char* name : {"suite.toml", "environment.json"}) {
+  for (const char* name : {"suite.toml", "environment.json", "notes.md"}) {
     if (fs::exists(first / name))
       fs::copy_file(first / name, fs::path(out) / name, fs::copy_options::overwrite_existing);
   }

@@ -78,13 +78,14 @@ std::string training_id(const Scenario& s) {
 std::uint64_t scenario_seed(const std::string& id) { return splitmix64(fnv1a64(id)); }
 
 std::size_t count_scenarios(const SuiteSpec& spec) {
-  std::size_t per_terminal_and_profile = 0;
+  std::size_t per_profile = 0;
   for (const auto& sys : spec.systems) {
-    per_terminal_and_profile = saturating_add(
-        per_terminal_and_profile, saturating_mul(sys.initial_states.states.size(), sys.horizons.size()));
+    for (const auto& term : spec.terminals) {
+      per_profile = saturating_add(
+          per_profile, saturating_mul(sys.initial_states.states.size(), term.horizons_on(sys).size()));
+    }
   }
-  return saturating_mul(saturating_mul(per_terminal_and_profile, spec.terminals.size()),
-                        spec.studies.solver_profiles.size());
+  return saturating_mul(per_profile, spec.studies.solver_profiles.size());
 }
 
 std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
@@ -120,7 +121,7 @@ std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
       const std::string train = hex16(fnv1a64(std::string(kTrainingVersion) + system_part + terminal_part));
       const std::string prefix = std::string(kScenarioVersion) + system_part + terminal_part;
       for (std::size_t pi = 0; pi < profiles.size(); ++pi) {
-        for (const int horizon : sys.horizons) {
+        for (const int horizon : term.horizons_on(sys)) {
           for (std::size_t xi = 0; xi < sys.initial_states.states.size(); ++xi) {
             Scenario s;
             s.training_id = train;

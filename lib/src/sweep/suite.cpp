@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -34,9 +35,63 @@ const SolverProfile* SuiteSpec::find_solver_profile(std::string_view profile_nam
   return nullptr;
 }
 
+const std::vector<int>& TerminalSpec::horizons_on(const SystemSpec& system) const {
+  return horizons.empty() ? system.horizons : horizons;
+}
+
+bool ReportSpec::shows(const std::string& system, const std::string& terminal, int horizon,
+                       std::size_t x0_index) const {
+  for (const auto& f : trajectories) {
+    if (f.system == system && f.horizon == horizon && f.x0_index == x0_index &&
+        std::find(f.terminals.begin(), f.terminals.end(), terminal) != f.terminals.end()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+CurveTable evaluate_curve(const CurveSpec& curve) { return evaluate_curve(curve, {}); }
+
+CurveTable evaluate_curve(const CurveSpec& curve, const std::map<std::string, double>& constants) {
+  const auto constant = [&](const std::string& name, double given) {
+    if (!curve.certificate) return given;
+    const auto it = constants.find(name);
+    if (it == constants.end()) {
+      throw Error(fmt::format("curve '{}': the certificate of '{}' on '{}' has no constant '{}'", curve.label,
+                              curve.certificate->terminal, curve.certificate->system, name));
+    }
+    return it->second;
+  };
+  CurveTable t;
+  const double epsilon = constant("epsilon", curve.epsilon);
+  const double vbar = constant("vbar", curve.vbar);
+  if (curve.kind == "ka_horizon_vs_tail") {
+    const double C = constant("C", curve.C);
+    const double rho = constant("rho", curve.rho);
+    t.header = {"tail", "horizon"};
+    for (const double m : curve.x) {
+      t.rows.push_back(
+          {m, static_cast<double>(horizon::ka_horizon(C, rho, epsilon, vbar, static_cast<int>(m)))});
+    }
+    return t;
+  }
+  const double gamma = constant("gamma", curve.gamma);
+  t.header = {"c"};
+  for (const auto r : curve.readings)
+    t.header.push_back(r == horizon::Reading::kA ? "horizon_a" : "horizon_b");
+  for (const double c : curve.x) {
+    std::vector<double> row{c};
+    for (const auto r : curve.readings)
+      row.push_back(static_cast<double>(horizon::seed_horizon(gamma, epsilon, vbar, c, r)));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 namespace {
 
 constexpr std::string_view kSeedHorizonVsC = "seed_horizon_vs_c";
+constexpr std::string_view kKaHorizonVsTail = "ka_horizon_vs_tail";
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 constexpr std::int64_t kMaxHorizon = 1'000'000;
@@ -150,7 +205,8 @@ class Parser {
     } catch (const toml::parse_error& e) {
       fail(at(e.source().begin), syntax_message(e.description()));
     }
-    check_keys(root, "", {"suite", "reference", "solver", "system", "terminal", "horizons", "studies"});
+    check_keys(root, "",
+               {"suite", "reference", "solver", "system", "terminal", "horizons", "studies", "report"});
     SuiteSpec spec;
     spec.source = source_;
     parse_suite(root, spec);
@@ -160,6 +216,7 @@ class Parser {
     parse_systems(root, spec);
     parse_terminals(root, spec);
     parse_studies(root, spec);
+    parse_report(root, spec);
     check_repeated_scenarios(spec);
     return spec;
   }
@@ -805,7 +862,7 @@ class Parser {
   }
 
   [[nodiscard]] TerminalSpec parse_terminal(const toml::table& t, const std::string& path) const {
-    check_keys(t, path, {"name", "label", "options"});
+    check_keys(t, path, {"name", "label", "options", "horizons"});
     TerminalSpec s;
     s.location = at(t);
     const toml::node& name_node = require(t, path, "name");
@@ -846,6 +903,7 @@ class Parser {
     } catch (const Error& e) {
       fail(locate_message(e.what(), options, t, "option"), e.what());
     }
+    if (const auto* n = t.get("horizons")) s.horizons = parse_horizons(*n, child(path, "horizons"));
     return s;
   }
 
@@ -877,7 +935,7 @@ class Parser {
   // ------------------------------------------------------------------------------------------
   // [studies]
 
-  void parse_studies(const toml::table& root, SuiteSpec& spec) const {
+  void parse_studies(const toml::table& root, SuiteSpec& spec) const {  // after systems and terminals
     const toml::node* node = root.get("studies");
     if (node == nullptr) return;
     const toml::table& t = expect_table(*node, "studies");
@@ -892,7 +950,7 @@ class Parser {
       std::map<std::string, std::pair<std::size_t, SourceLocation>> labels;
       for (std::size_t i = 0; i < a.size(); ++i) {
         const toml::table& ct = *a.get(i)->as_table();
-        CurveSpec c = parse_curve(ct, element("studies.curve", i));
+        CurveSpec c = parse_curve(ct, element("studies.curve", i), spec);
         const toml::node* label_node = ct.get("label");
         const SourceLocation where = label_node != nullptr ? at(*label_node) : at(ct);
         if (auto [it, inserted] = labels.try_emplace(c.label, i, where); !inserted) {
@@ -961,42 +1019,114 @@ class Parser {
     spec.studies.solver_profiles = std::move(names);
   }
 
-  [[nodiscard]] CurveSpec parse_curve(const toml::table& t, const std::string& path) const {
-    check_keys(t, path, {"kind", "label", "c", "gamma", "epsilon", "vbar", "reading"});
+  [[nodiscard]] CurveSpec parse_curve(const toml::table& t, const std::string& path,
+                                      const SuiteSpec& spec) const {
     CurveSpec c;
     c.location = at(t);
-    c.kind = expect_choice(require(t, path, "kind"), child(path, "kind"), {std::string(kSeedHorizonVsC)});
+    c.kind = expect_choice(require(t, path, "kind"), child(path, "kind"),
+                           {std::string(kSeedHorizonVsC), std::string(kKaHorizonVsTail)});
+    const bool seed = c.kind == kSeedHorizonVsC;
+    // The constants of the formula: given in the file, or all taken from a certificate.
+    const Names constants = seed ? Names{"gamma", "epsilon", "vbar"} : Names{"C", "rho", "epsilon", "vbar"};
+    Names keys{"kind", "label", seed ? "c" : "tail", "certificate"};
+    keys.insert(keys.end(), constants.begin(), constants.end());
+    if (seed) keys.emplace_back("reading");
+    check_keys(t, path, keys);
     c.label = c.kind;
     if (const auto* n = t.get("label")) c.label = expect_label(*n, child(path, "label"));
-    c.c = parse_c_values(require(t, path, "c"), child(path, "c"));
+    c.x = seed ? parse_c_values(require(t, path, "c"), child(path, "c"))
+               : parse_tail_values(require(t, path, "tail"), child(path, "tail"));
 
-    const toml::node& gamma = require(t, path, "gamma");
-    c.gamma = expect_number(gamma, child(path, "gamma"));
-    if (!(c.gamma > 1.0)) fail(at(gamma), fmt::format("'{}.gamma' must be > 1, got {}", path, c.gamma));
-    c.epsilon = expect_positive(require(t, path, "epsilon"), child(path, "epsilon"));
-    const toml::node& vbar = require(t, path, "vbar");
-    c.vbar = expect_number(vbar, child(path, "vbar"));
-    if (c.vbar < 0.0) fail(at(vbar), fmt::format("'{}.vbar' must be >= 0, got {}", path, c.vbar));
-
-    std::string reading = "both";
-    if (const auto* n = t.get("reading"))
-      reading = expect_choice(*n, child(path, "reading"), {"A", "B", "both"});
-    if (reading != "B") c.readings.push_back(horizon::Reading::kA);
-    if (reading != "A") c.readings.push_back(horizon::Reading::kB);
-
-    // Evaluate the curve now, so that a point outside the formula's domain is a suite error, not a
-    // failure half-way through a run.
-    for (const double cv : c.c) {
-      for (const auto r : c.readings) {
-        try {
-          (void)horizon::seed_horizon(c.gamma, c.epsilon, c.vbar, cv, r);
-        } catch (const Error& e) {
-          fail(c.location, fmt::format("'{}' cannot be evaluated at c = {} (reading {}): {}", path, cv,
-                                       r == horizon::Reading::kA ? "A" : "B", e.what()));
+    if (const auto* n = t.get("certificate")) {
+      const std::string cpath = child(path, "certificate");
+      const toml::table& ct = expect_table(*n, cpath);
+      check_keys(ct, cpath, {"system", "terminal"});
+      CurveCertificateSource src;
+      const toml::node& sys = require(ct, cpath, "system");
+      src.system = expect_string(sys, child(cpath, "system"));
+      Names systems;
+      for (const auto& s : spec.systems) systems.push_back(s.label);
+      if (std::find(systems.begin(), systems.end(), src.system) == systems.end())
+        fail(at(sys), fmt::format("unknown system label '{}'{}", src.system, hint(src.system, systems)));
+      const toml::node& term = require(ct, cpath, "terminal");
+      src.terminal = expect_string(term, child(cpath, "terminal"));
+      Names terminals;
+      for (const auto& s : spec.terminals) terminals.push_back(s.label);
+      if (std::find(terminals.begin(), terminals.end(), src.terminal) == terminals.end()) {
+        fail(at(term),
+             fmt::format("unknown terminal label '{}'{}", src.terminal, hint(src.terminal, terminals)));
+      }
+      for (const auto& k : constants) {
+        if (const auto* given = t.get(k)) {
+          fail(at(*given), fmt::format("'{}' comes from the certificate; give either 'certificate' or the "
+                                       "constants, not both",
+                                       child(path, k)));
         }
+      }
+      c.certificate = std::move(src);
+    } else if (seed) {
+      const toml::node& gamma = require(t, path, "gamma");
+      c.gamma = expect_number(gamma, child(path, "gamma"));
+      if (!(c.gamma > 1.0)) fail(at(gamma), fmt::format("'{}.gamma' must be > 1, got {}", path, c.gamma));
+    } else {
+      const toml::node& C = require(t, path, "C");
+      c.C = expect_number(C, child(path, "C"));
+      if (!(c.C >= 1.0)) fail(at(C), fmt::format("'{}.C' must be >= 1, got {}", path, c.C));
+      const toml::node& rho = require(t, path, "rho");
+      c.rho = expect_number(rho, child(path, "rho"));
+      if (!(c.rho > 0.0 && c.rho < 1.0))
+        fail(at(rho), fmt::format("'{}.rho' must lie in (0, 1), got {}", path, c.rho));
+    }
+    if (!c.certificate) {
+      c.epsilon = expect_positive(require(t, path, "epsilon"), child(path, "epsilon"));
+      const toml::node& vbar = require(t, path, "vbar");
+      c.vbar = expect_number(vbar, child(path, "vbar"));
+      if (c.vbar < 0.0) fail(at(vbar), fmt::format("'{}.vbar' must be >= 0, got {}", path, c.vbar));
+    }
+
+    if (seed) {
+      std::string reading = "both";
+      if (const auto* n = t.get("reading"))
+        reading = expect_choice(*n, child(path, "reading"), {"A", "B", "both"});
+      if (reading != "B") c.readings.push_back(horizon::Reading::kA);
+      if (reading != "A") c.readings.push_back(horizon::Reading::kB);
+    }
+
+    // Evaluate a curve with given constants now, so that a point outside the formula's domain is a
+    // suite error, not a failure half-way through a run.
+    if (!c.certificate) {
+      try {
+        (void)evaluate_curve(c);
+      } catch (const Error& e) {
+        fail(c.location, fmt::format("'{}' cannot be evaluated: {}", path, e.what()));
       }
     }
     return c;
+  }
+
+  // Tail lengths: an array of integers >= 0, or a range table {from, to, step} of integers.
+  [[nodiscard]] std::vector<double> parse_tail_values(const toml::node& node, const std::string& path) const {
+    std::vector<double> out;
+    if (const toml::array* a = node.as_array()) {
+      if (a->empty()) fail(at(node), fmt::format("'{}' must not be empty", path));
+      for (std::size_t i = 0; i < a->size(); ++i)
+        out.push_back(static_cast<double>(expect_integer(*a->get(i), element(path, i), 0, kMaxHorizon)));
+      return out;
+    }
+    if (!node.is_table()) {
+      fail(at(node), fmt::format("'{}' must be an array of integers or a table {{from, to, step}}, got {}",
+                                 path, type_name(node)));
+    }
+    const toml::table& t = *node.as_table();
+    check_keys(t, path, {"from", "to", "step"});
+    const std::int64_t from = expect_integer(require(t, path, "from"), child(path, "from"), 0, kMaxHorizon);
+    const toml::node& to_node = require(t, path, "to");
+    const std::int64_t to = expect_integer(to_node, child(path, "to"), 0, kMaxHorizon);
+    if (to < from) fail(at(to_node), fmt::format("'{}.to' ({}) must be >= from ({})", path, to, from));
+    std::int64_t step = 1;
+    if (const auto* n = t.get("step")) step = expect_integer(*n, child(path, "step"), 1, kMaxHorizon);
+    for (std::int64_t m = from; m <= to; m += step) out.push_back(static_cast<double>(m));
+    return out;
   }
 
   // c values: an array of numbers in [0, 1), or a range table {from, to, step}.
@@ -1035,6 +1165,96 @@ class Parser {
   }
 
   // ------------------------------------------------------------------------------------------
+  // [report]
+
+  void parse_report(const toml::table& root, SuiteSpec& spec) const {
+    const toml::node* node = root.get("report");
+    if (node == nullptr) return;
+    const toml::table& t = expect_table(*node, "report");
+    check_keys(t, "report", {"notes", "trajectories", "trajectory_files"});
+    if (const auto* n = t.get("trajectory_files")) {
+      spec.report.all_trajectory_files =
+          expect_choice(*n, "report.trajectory_files", {"all", "figures"}) == "all";
+    }
+    if (const auto* n = t.get("notes")) {
+      spec.report.notes_path = expect_string(*n, "report.notes");
+      // Relative to the suite file, so that the suite runs from any working directory.
+      const std::filesystem::path file =
+          std::filesystem::path(source_).parent_path() / std::filesystem::path(spec.report.notes_path);
+      std::ifstream in(file, std::ios::binary);
+      if (!in) fail(at(*n), fmt::format("'report.notes': cannot read '{}'", file.string()));
+      std::ostringstream text;
+      text << in.rdbuf();
+      spec.report.notes_text = text.str();
+    }
+    if (const auto* n = t.get("trajectories")) {
+      const toml::array& a = expect_array_of_tables(*n, "report.trajectories");
+      std::set<std::string> labels;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const toml::table& ft = *a.get(i)->as_table();
+        TrajectoryFigureSpec f = parse_trajectory_figure(ft, element("report.trajectories", i), spec);
+        if (!labels.insert(f.label).second) {
+          fail(at(*ft.get("label")), fmt::format("duplicate trajectory figure label '{}'", f.label));
+        }
+        spec.report.trajectories.push_back(std::move(f));
+      }
+    }
+  }
+
+  [[nodiscard]] TrajectoryFigureSpec parse_trajectory_figure(const toml::table& t, const std::string& path,
+                                                             const SuiteSpec& spec) const {
+    check_keys(t, path, {"label", "title", "system", "horizon", "x0_index", "terminals"});
+    TrajectoryFigureSpec f;
+    f.location = at(t);
+    f.label = expect_label(require(t, path, "label"), child(path, "label"));
+    if (const auto* n = t.get("title")) f.title = expect_string(*n, child(path, "title"));
+    const toml::node& sys_node = require(t, path, "system");
+    f.system = expect_string(sys_node, child(path, "system"));
+    const SystemSpec* sys = nullptr;
+    Names systems;
+    for (const auto& s : spec.systems) {
+      systems.push_back(s.label);
+      if (s.label == f.system) sys = &s;
+    }
+    if (sys == nullptr)
+      fail(at(sys_node), fmt::format("unknown system label '{}'{}", f.system, hint(f.system, systems)));
+    const toml::node& h_node = require(t, path, "horizon");
+    f.horizon = static_cast<int>(expect_integer(h_node, child(path, "horizon"), 1, kMaxHorizon));
+    if (const auto* n = t.get("x0_index")) {
+      const auto count = static_cast<std::int64_t>(sys->initial_states.states.size());
+      f.x0_index = static_cast<std::size_t>(expect_integer(*n, child(path, "x0_index"), 0, count - 1));
+    }
+    Names terminals;
+    for (const auto& term : spec.terminals) terminals.push_back(term.label);
+    if (const auto* n = t.get("terminals")) {
+      const toml::array& a = expect_array(*n, child(path, "terminals"), "terminal labels");
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const toml::node& e = *a.get(i);
+        std::string label = expect_string(e, element(child(path, "terminals"), i));
+        if (std::find(terminals.begin(), terminals.end(), label) == terminals.end())
+          fail(at(e), fmt::format("unknown terminal label '{}'{}", label, hint(label, terminals)));
+        if (std::find(f.terminals.begin(), f.terminals.end(), label) != f.terminals.end())
+          fail(at(e), fmt::format("terminal '{}' is listed twice", label));
+        f.terminals.push_back(std::move(label));
+      }
+    } else {
+      f.terminals = terminals;
+    }
+    // Every terminal of the figure must run at this horizon, or its line would silently be missing.
+    for (const auto& label : f.terminals) {
+      for (const auto& term : spec.terminals) {
+        if (term.label != label) continue;
+        const auto& hs = term.horizons_on(*sys);
+        if (std::find(hs.begin(), hs.end(), f.horizon) == hs.end()) {
+          fail(at(h_node), fmt::format("terminal '{}' does not run system '{}' at horizon {}", label,
+                                       f.system, f.horizon));
+        }
+      }
+    }
+    return f;
+  }
+
+  // ------------------------------------------------------------------------------------------
   // Two [[system]] entries with the same problem and parameters may share no (initial state, horizon)
   // pair: such scenarios would have the same content and id.
   void check_repeated_scenarios(const SuiteSpec& spec) const {
@@ -1045,11 +1265,15 @@ class Parser {
         const SystemSpec& a = spec.systems[i];
         if (detail::canonical_system(a.name, a.resolved_params) != content_b) continue;
         std::optional<int> common_horizon;
-        for (const int h : b.horizons) {
-          if (std::find(a.horizons.begin(), a.horizons.end(), h) != a.horizons.end()) {
-            common_horizon = h;
-            break;
+        for (const auto& term : spec.terminals) {
+          const auto& hs_a = term.horizons_on(a);
+          for (const int h : term.horizons_on(b)) {
+            if (std::find(hs_a.begin(), hs_a.end(), h) != hs_a.end()) {
+              common_horizon = h;
+              break;
+            }
           }
+          if (common_horizon) break;
         }
         if (!common_horizon) continue;
         std::set<std::string> states_a;

@@ -174,23 +174,67 @@ void write_certificates_csv(const fs::path& path, const std::vector<Training>& t
   write_text(path, text);
 }
 
-void write_curves(const fs::path& dir, const SuiteSpec& spec) {
+const Training* find_training(const std::vector<Training>& trainings, const std::string& system,
+                              const std::string& terminal) {
+  for (const auto& t : trainings) {
+    if (t.system_label == system && t.terminal_label == terminal) return &t;
+  }
+  return nullptr;
+}
+
+// One curve table per [[studies.curve]]. A curve that takes its constants from a certificate is written
+// only when that terminal was trained here (in this shard) and its certificate has the constants.
+void write_curves(const fs::path& dir, const SuiteSpec& spec, const std::vector<Training>& trainings) {
   if (spec.studies.curves.empty()) return;
   fs::create_directories(dir / "curves");
   for (const auto& curve : spec.studies.curves) {
-    std::vector<std::string> header{"c"};
-    for (auto r : curve.readings) header.push_back(r == horizon::Reading::kA ? "horizon_a" : "horizon_b");
-    std::string text = csv_line(header);
-    for (double c : curve.c) {
-      std::vector<std::string> row{num(c)};
-      for (auto reading : curve.readings) {
-        row.push_back(
-            std::to_string(horizon::seed_horizon(curve.gamma, curve.epsilon, curve.vbar, c, reading)));
+    CurveTable table;
+    if (curve.certificate) {
+      const Training* t = find_training(trainings, curve.certificate->system, curve.certificate->terminal);
+      if (t == nullptr || !t->trained) continue;
+      std::map<std::string, double> constants;
+      for (const auto& c : t->trained->certificate.constants) constants.emplace(c.name, c.value);
+      try {
+        table = evaluate_curve(curve, constants);
+      } catch (const Error&) {
+        continue;  // a missing constant or a point outside the formula's domain: no curve
       }
-      text += csv_line(row);
+    } else {
+      table = evaluate_curve(curve);
+    }
+    std::string text = csv_line(table.header);
+    for (const auto& row : table.rows) {
+      std::vector<std::string> fields;
+      for (const double v : row) fields.push_back(num(v));
+      text += csv_line(fields);
     }
     write_text(dir / "curves" / (curve.label + ".csv"), text);
   }
+}
+
+// The quadratic part of every trained terminal cost at the origin, P = Hessian(V_f)(0) / 2 (for x'Px
+// exactly P; for a learned cost the weights of its degree-2 features), one row of P per line.
+void write_quadratic_parts(const fs::path& path, const std::vector<Training>& trainings, int max_nx,
+                           const std::vector<Problem>& problems, const SuiteSpec& spec) {
+  std::vector<std::string> header{"system", "terminal", "strategy", "row"};
+  for (int j = 0; j < max_nx; ++j) header.push_back(fmt::format("p{}", j + 1));
+  std::string text = csv_line(header);
+  for (const auto& t : trainings) {
+    if (!t.trained) continue;
+    int nx = 0;
+    for (std::size_t i = 0; i < spec.systems.size(); ++i) {
+      if (spec.systems[i].label == t.system_label) nx = problems[i].nx();
+    }
+    const Vector zero = Vector::Zero(nx);
+    Matrix H = Matrix::Zero(nx, nx);
+    t.trained->cost->hessian(zero, H);
+    for (int i = 0; i < nx; ++i) {
+      std::vector<std::string> row{t.system_label, t.terminal_label, t.strategy, std::to_string(i + 1)};
+      for (int j = 0; j < max_nx; ++j) row.push_back(j < nx ? num(0.5 * H(i, j)) : std::string());
+      text += csv_line(row);
+    }
+  }
+  write_text(path, text);
 }
 
 // Rewrites results.csv with its rows in the order of `order` (ids), rows of unknown ids last in file order.
@@ -359,7 +403,9 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
                                  quantile(cpus, 0.5), quantile(waits, 0.5), scenario_watch.wall_s(), "");
                 status = std::string(to_string(r.status));
                 if (r.converged) ++converged;
-                if (options.write_trajectories) {
+                if (options.write_trajectories &&
+                    (spec.report.all_trajectory_files ||
+                     spec.report.shows(s.system_label, s.terminal_label, s.horizon, s.x0_index))) {
                   write_trajectory(dir / "trajectories" / (s.id + ".csv"), r, p.cost);
                 }
               } catch (const std::exception& e) {
@@ -385,8 +431,10 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
 
   // Side files: always rewritten from the full state, so that a resumed run ends up complete.
   write_certificates_csv(dir / "certificates.csv", trainings);
-  write_curves(dir, spec);
+  write_curves(dir, spec, trainings);
+  write_quadratic_parts(dir / "quadratic_parts.csv", trainings, max_nx, problems, spec);
   if (!options.suite_text.empty()) write_text(dir / "suite.toml", options.suite_text);
+  if (!spec.report.notes_text.empty()) write_text(dir / "notes.md", spec.report.notes_text);
   const Environment env = collect_environment(threads, summary.timing_mode,
                                               EnvironmentOptions{options.source_dir, options.build_type});
   write_environment_file((dir / "environment.json").string(), env);

@@ -19,6 +19,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -114,7 +116,13 @@ struct TerminalSpec {
   StrategyOptions options;
   /// Every declared option of the strategy: the catalog defaults with `options` applied.
   StrategyOptions resolved_options;
+  /// Horizons of this terminal on every system (`horizons` of the entry); empty: each system's own.
+  /// Lets an expensive variant (e.g. another sample seed) run at a few horizons only.
+  std::vector<int> horizons;
   SourceLocation location;
+
+  /// The horizons this terminal runs on `system`.
+  [[nodiscard]] const std::vector<int>& horizons_on(const SystemSpec& system) const;
 };
 
 /// A named solver profile ([solver.NAME]); "default" always exists.
@@ -132,18 +140,72 @@ struct MinHorizonStudy {
   SourceLocation location;
 };
 
-/// One [[studies.curve]]: a theoretical horizon curve, currently kind "seed_horizon_vs_c" (N_vbar of
-/// the seed's Theorem 5 against c = c_e + c_delta, horizon::seed_horizon).
+/// Where a curve takes its constants from: a trained terminal's certificate ([[studies.curve]]
+/// `certificate = { system = ..., terminal = ... }`), read when the sweep has trained it.
+struct CurveCertificateSource {
+  std::string system;    ///< system label
+  std::string terminal;  ///< terminal label
+};
+
+/// One [[studies.curve]]: a theoretical horizon curve. Its constants are given in the file (then the
+/// curve is evaluated at parse time, so a point outside the formula's domain is a suite error) or
+/// taken from a certificate (then the sweeper evaluates it after training).
 struct CurveSpec {
+  /// "seed_horizon_vs_c": N_vbar of the seed's Theorem 5 against c = c_e + c_delta
+  /// (horizon::seed_horizon); "ka_horizon_vs_tail": N_KA(M) of theory §4.3 against the tail length M
+  /// (horizon::ka_horizon).
   std::string kind;
   std::string label;  ///< unique among the curves; defaults to `kind`
-  std::vector<double> c;
+  /// x values: c (seed_horizon_vs_c) or tail lengths M (ka_horizon_vs_tail, integers).
+  std::vector<double> x;
+  std::optional<CurveCertificateSource> certificate;
+  /// seed_horizon_vs_c: gamma, epsilon, vbar; ka_horizon_vs_tail: C, rho, epsilon, vbar.
   double gamma = 0.0;
+  double C = 0.0;
+  double rho = 0.0;
   double epsilon = 0.0;
   double vbar = 0.0;
-  /// The readings to plot, in the order A, B ("both" gives both).
+  /// seed_horizon_vs_c: the readings to plot, in the order A, B ("both" gives both).
   std::vector<horizon::Reading> readings;
   SourceLocation location;
+};
+
+/// A curve's table: the header (x column, then one column per series) and rows of numbers. Throws
+/// tcbench::Error when a point lies outside the formula's domain. With `constants` (a certificate's
+/// name -> value), the curve's constants are taken from there and a missing one throws.
+struct CurveTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+};
+CurveTable evaluate_curve(const CurveSpec& curve);
+CurveTable evaluate_curve(const CurveSpec& curve, const std::map<std::string, double>& constants);
+
+/// One [[report.trajectories]]: a figure of closed-loop states and inputs of chosen terminals of one
+/// system at one horizon and one initial state (e.g. the seed's Fig. 2 and 3).
+struct TrajectoryFigureSpec {
+  std::string label;   ///< unique among the figures; names the plots
+  std::string system;  ///< system label
+  int horizon = 0;
+  std::size_t x0_index = 0;
+  std::vector<std::string> terminals;  ///< terminal labels, in plot order (default: all)
+  std::string title;
+  SourceLocation location;
+};
+
+/// [report]: what the report adds beyond the sweep's files.
+struct ReportSpec {
+  /// `notes`: a Markdown file (path relative to the suite file) included verbatim at the end of the
+  /// report; its text is read at parse time and copied to DIR/notes.md by the sweeper.
+  std::string notes_path;
+  std::string notes_text;
+  std::vector<TrajectoryFigureSpec> trajectories;
+  /// `trajectory_files`: "all" (default) writes trajectories/<id>.csv for every scenario; "figures"
+  /// only for the scenarios the figures show (a full grid of trajectories can be tens of MB).
+  bool all_trajectory_files = true;
+
+  /// Whether a figure shows this closed loop (system label, terminal label, horizon, x0 index).
+  [[nodiscard]] bool shows(const std::string& system, const std::string& terminal, int horizon,
+                           std::size_t x0_index) const;
 };
 
 struct StudiesSpec {
@@ -174,6 +236,7 @@ struct SuiteSpec {
   /// The suite-wide horizons ([horizons]); empty when every system has its own.
   std::vector<int> horizons;
   StudiesSpec studies;
+  ReportSpec report;
   SourceLocation location;                ///< of [suite]
   SourceLocation max_scenarios_location;  ///< of max_scenarios, or of [suite] when not given
 
