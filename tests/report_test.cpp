@@ -613,5 +613,80 @@ TEST(Report, MalformedInputsNameFileAndLine) {
       << r.plots.back().message;
 }
 
+TEST(Report, CostRatioByHorizonCurveTableNotesAndQuadraticParts) {
+  TempDir dir("paper_parts");
+  write_fixture(dir.path(), fixture_rows());
+  // P of lqr = diag(2, 1); zero has P = 0, so its distance to P_lqr is exactly 1.
+  write_file(dir.path() / "quadratic_parts.csv",
+             "system,terminal,strategy,row,p1,p2\n"
+             "lin,zero,zero,1,0,0\nlin,zero,zero,2,0,0\nlin,lqr,lqr,2,0,1\nlin,lqr,lqr,1,2,0\n");
+  write_file(dir.path() / "notes.md", "## Where we differ\n\nVerbatim *text*.\n");
+  (void)write_report(dir.path().string(), no_plots());
+  const std::string md = read_file(dir.path() / "report.md");
+  const std::string s = squash(md);
+  // Cost ratio by horizon: medians over the converged initial states; zero at N = 5 converged nowhere.
+  EXPECT_NE(s.find("| 5 | none of 2 | 1.3 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| 10 | 1.6 | 1.06 |"), std::string::npos) << s;
+  // Curve table: all three points (few rows), empty field as n/a.
+  EXPECT_NE(s.find("| 0.5 | 30 | n/a |"), std::string::npos) << s;
+  // Quadratic parts against the lqr terminal's P; eigenvalues ascending.
+  EXPECT_NE(s.find("| `zero` | `zero` | 1 | 0, 0 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `lqr` | `lqr` | 0 | 1, 2 |"), std::string::npos) << s;
+  // The notes file, verbatim, last.
+  EXPECT_NE(md.find("## Where we differ\n\nVerbatim *text*.\n"), std::string::npos);
+  EXPECT_EQ(md.substr(md.size() - 17), "Verbatim *text*.\n");
+}
+
+TEST(Report, SeedTheorem5BoundAgainstHandComputedValues) {
+  TempDir dir("theorem5");
+  // gamma = 2, epsilon = 1, vbar = 1: N_0 = 0, rho_gamma = 1/2; c_e = c_delta = 0.1: c_N = 0.25, so
+  // c_V = 1 - 0.25 * 2 * 0.5^N and alpha = c_V / 1.1: N = 1: 0.75 / 1.1 = 0.6818, bound 1.467;
+  // N = 2: 0.875 / 1.1 = 0.7955, bound 1.257. N_vbar: 0 (reading B), 1 (reading A).
+  std::vector<std::string> rows = {
+      result_row("00000000000000c1", "avi", 1, 0, "converged", "1.1", ""),
+      result_row("00000000000000c2", "avi", 1, 1, "converged", "1.2", ""),
+      result_row("00000000000000c3", "avi", 2, 0, "converged", "1.05", ""),
+      result_row("00000000000000c4", "avi", 2, 1, "not_converged", "", ""),
+  };
+  write_fixture(dir.path(), rows);
+  write_file(dir.path() / "certificates.csv",
+             "system,terminal,strategy,horizon,horizon_source,checks_passed,c_e,c_delta,gamma,epsilon,vbar,"
+             "horizon_a,horizon_b,offline_time_s,offline_cpu_s\n"
+             "lin,avi,zero,0,seed,true,0.1,0.1,2,1,1,1,0,0.1,0.1\n");
+  (void)write_report(dir.path().string(), no_plots());
+  const std::string s = squash(read_file(dir.path() / "report.md"));
+  EXPECT_NE(s.find("### Performance bound of the seed's Theorem 5"), std::string::npos) << s;
+  // V_inf = 2 in every fixture row, above vbar = 1: no initial state is inside X_vbar.
+  EXPECT_NE(s.find("| 1 | 0.6818 | 1.467 | yes | no | 1.2 | 2/2 | 0/2 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| 2 | 0.7955 | 1.257 | yes | yes | 1.05 | 1/2 | 0/2 |"), std::string::npos) << s;
+}
+
+TEST(Report, TrajectoryFiguresFromTheSuite) {
+  TempDir dir("figures");
+  write_fixture(dir.path(), fixture_rows());
+  write_file(dir.path() / "suite.toml",
+             "[suite]\nname = \"fixture\"\n\n[[system]]\nname = \"lin\"\n\n[[terminal]]\nname = \"zero\"\n\n"
+             "[[terminal]]\nname = \"lqr\"\n\n[[report.trajectories]]\nlabel = \"fig3\"\ntitle = \"Fig. 3\"\n"
+             "system = \"lin\"\nhorizon = 10\nterminals = [\"lqr\", \"zero\"]\n\n"
+             "[[report.trajectories]]\nlabel = \"other\"\nsystem = \"lin\"\nhorizon = 5\n");
+  ReportOptions o;
+  o.gnuplot = "/nonexistent/bin/gnuplot";
+  const ReportResult r = write_report(dir.path().string(), o);
+  const std::string md = read_file(dir.path() / "report.md");
+  const std::string s = squash(md);
+  EXPECT_NE(s.find("### Figure `fig3`\n\nFig. 3\n"), std::string::npos) << s;
+  // In the figure's order, with the scenario of each line.
+  const auto lqr = s.find("| `lqr` | `converged` | 1.05 | `00000000000000a3` |");
+  const auto zero = s.find("| `zero` | `converged` | 1.5 | `00000000000000b3` |");
+  EXPECT_NE(lqr, std::string::npos) << s;
+  EXPECT_LT(lqr, zero);
+  // N = 5 has no trajectory files: said, and no plot attempted for it.
+  EXPECT_NE(s.find("No trajectory file at N = 5, initial state 0 for: `zero`, `lqr`."), std::string::npos)
+      << s;
+  bool found = false;
+  for (const auto& p : r.plots) found = found || p.file.find("figure-fig3_states") != std::string::npos;
+  EXPECT_TRUE(found);
+}
+
 }  // namespace
 }  // namespace tcbench

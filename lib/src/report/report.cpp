@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -19,6 +21,8 @@
 #include <tuple>
 
 #include "tcbench/error.hpp"
+#include "tcbench/horizon.hpp"
+#include "tcbench/linalg.hpp"
 #include "tcbench/report/csv.hpp"
 #include "tcbench/report/environment.hpp"
 #include "tcbench/report/markdown.hpp"
@@ -48,6 +52,7 @@ struct ResultRow {
   int horizon = 0;
   std::size_t x0 = 0;
   double cost_ratio = kNaN;
+  double v_inf = kNaN;
   double solve_median_s = kNaN;
   double solve_p95_s = kNaN;
 };
@@ -94,6 +99,7 @@ std::vector<ResultRow> read_results(const std::string& path) {
   const auto profile = t.column("solver_profile");
   const auto message = t.column("message");
   const auto ratio = t.column("cost_ratio");
+  const auto v_inf = t.column("v_inf");
   const auto median = t.column("solve_time_median_s");
   const auto p95 = t.column("solve_time_p95_s");
   std::vector<ResultRow> rows;
@@ -110,6 +116,7 @@ std::vector<ResultRow> read_results(const std::string& path) {
     row.horizon = static_cast<int>(integer(t, r, horizon));
     row.x0 = static_cast<std::size_t>(integer(t, r, x0));
     row.cost_ratio = number(t, r, ratio);
+    row.v_inf = number(t, r, v_inf);
     row.solve_median_s = number(t, r, median);
     row.solve_p95_s = number(t, r, p95);
     rows.push_back(std::move(row));
@@ -157,6 +164,13 @@ struct SuiteInfo {
   std::vector<std::string> systems;    // labels in file order
   std::vector<std::string> terminals;  // labels in file order
   std::string problem;                 // why it could not be parsed (the text is still echoed)
+  struct Figure {                      // one [[report.trajectories]]
+    std::string label, title, system;
+    int horizon = 0;
+    std::size_t x0 = 0;
+    std::vector<std::string> terminals;  // empty: all
+  };
+  std::vector<Figure> figures;
 };
 
 std::optional<std::string> read_text(const fs::path& path) {
@@ -195,6 +209,24 @@ SuiteInfo read_suite(const fs::path& path) {
     s.description = root["suite"]["description"].value_or(std::string());
     s.systems = labels_of(root, "system");
     s.terminals = labels_of(root, "terminal");
+    if (const toml::array* a = root["report"]["trajectories"].as_array()) {
+      for (const auto& element : *a) {
+        const toml::table* t = element.as_table();
+        if (t == nullptr) continue;
+        SuiteInfo::Figure f;
+        f.label = (*t)["label"].value_or(std::string());
+        f.title = (*t)["title"].value_or(std::string());
+        f.system = (*t)["system"].value_or(std::string());
+        f.horizon = static_cast<int>((*t)["horizon"].value_or(std::int64_t{0}));
+        f.x0 = static_cast<std::size_t>((*t)["x0_index"].value_or(std::int64_t{0}));
+        if (const toml::array* terms = (*t)["terminals"].as_array()) {
+          for (const auto& term : *terms) {
+            if (const auto v = term.value<std::string>()) f.terminals.push_back(*v);
+          }
+        }
+        s.figures.push_back(std::move(f));
+      }
+    }
   } catch (const toml::parse_error& e) {
     s.problem =
         fmt::format("suite.toml:{}:{}: {}", e.source().begin.line, e.source().begin.column, e.description());
@@ -323,6 +355,12 @@ class ReportWriter {
     } else {
       note("certificates.csv not found: no certificates are listed.");
     }
+    if (fs::exists(dir / "quadratic_parts.csv")) {
+      quadratic_parts_ = read_csv_file((dir / "quadratic_parts.csv").string());
+      for (const char* c : {"system", "terminal", "strategy", "row"})
+        (void)quadratic_parts_->require_column(c);
+    }
+    notes_text_ = read_text(dir / "notes.md");
     if (fs::exists(dir / "environment.json")) {
       environment_ = read_environment_file((dir / "environment.json").string());
     } else {
@@ -363,6 +401,7 @@ class ReportWriter {
     body += suite_section();
     for (const auto& s : systems) body += system_section(s);
     body += curves_section();
+    if (notes_text_) body += *notes_text_ + "\n\n";
 
     std::string out;
     std::string title = options_.title;
@@ -642,9 +681,295 @@ class ReportWriter {
         "empirical. Solve times: median over the row's scenarios of each scenario's per-step median and "
         "95th percentile.\n\n";
 
+    out += ratio_by_horizon_section(groups, horizons, with_profile);
+    out += performance_bound_section(system, groups);
     out += certificates_section(system, groups);
+    out += quadratic_parts_section(system, groups);
     out += failures_section(groups, with_profile);
     out += plots_section(system, groups, horizons, n_star, with_profile);
+    out += figures_section(system, groups);
+    return out;
+  }
+
+  // Median cost ratio over the converged initial states at every tested horizon, one column per
+  // terminal; "k/n" marks a horizon where only k of the n initial states converged.
+  std::string ratio_by_horizon_section(const std::vector<Group>& groups, const std::set<int>& horizons,
+                                       bool with_profile) const {
+    if (horizons.size() < 2) return {};
+    std::vector<const Group*> shown;
+    for (const auto& g : groups) {
+      if (!g.rows.empty()) shown.push_back(&g);
+    }
+    if (shown.empty()) return {};
+    std::vector<MarkdownColumn> columns{{"N", Align::kRight}};
+    for (const Group* g : shown)
+      columns.push_back({markdown_code(group_label(*g, with_profile)), Align::kRight});
+    MarkdownTable table(columns);
+    for (const int n : horizons) {
+      std::vector<std::string> row{fmt::format("{}", n)};
+      for (const Group* g : shown) {
+        std::vector<double> ratios;
+        std::size_t total = 0;
+        for (const ResultRow* r : g->rows) {
+          if (r->horizon != n) continue;
+          ++total;
+          if (r->status == kConverged) ratios.push_back(r->cost_ratio);
+        }
+        if (total == 0) {
+          row.emplace_back();
+        } else if (ratios.empty()) {
+          row.push_back(fmt::format("none of {}", total));
+        } else {
+          // Six digits: near N = 60 the strategies differ in the fourth decimal.
+          std::string cell = format_cell(as_optional(median(ratios)), NumberKind::kValue);
+          if (ratios.size() < total) cell += fmt::format(" ({}/{})", ratios.size(), total);
+          row.push_back(cell);
+        }
+      }
+      table.add_row(std::move(row));
+    }
+    return "### Cost ratio by horizon\n\n" + table.render() +
+           "\nMedian of closed-loop cost / V_inf over the initial states that converged at that horizon (6 "
+           "significant digits); "
+           "`(k/n)`: only k of the n initial states converged; `none of n`: none did; empty: not run.\n\n";
+  }
+
+  // The seed's Theorem 5 performance bound (theory §5.1, typo corrected): J_cl <= V_inf / alpha with
+  // alpha = c_V / (1 + c_e), c_V = 1 - c_N rho_gamma^(N - N_0) gamma, stated for N > N_vbar and x0 with
+  // V_N(x0) <= vbar. Shown for every terminal whose certificate has c_e, c_delta, gamma, epsilon, vbar.
+  std::string performance_bound_section(const std::string& system, const std::vector<Group>& groups) const {
+    if (!certificates_) return {};
+    const CsvTable& c = *certificates_;
+    const std::size_t sc = *c.column("system");
+    const std::size_t tc = *c.column("terminal");
+    std::string out;
+    for (const auto& g : groups) {
+      if (g.rows.empty()) continue;
+      const std::vector<std::string>* cert = nullptr;
+      for (const auto& row : c.rows) {
+        if (row[sc] == system && row[tc] == g.terminal) cert = &row;
+      }
+      if (cert == nullptr) continue;
+      const auto get = [&](const char* name) -> std::optional<double> {
+        const auto col = c.column(name);
+        if (!col || (*cert)[*col].empty()) return std::nullopt;
+        return std::stod((*cert)[*col]);
+      };
+      const auto c_e = get("c_e"), c_delta = get("c_delta"), gamma = get("gamma"), epsilon = get("epsilon"),
+                 vbar = get("vbar"), n_a = get("horizon_a"), n_b = get("horizon_b");
+      if (!c_e || !c_delta || !gamma || !epsilon || !vbar) continue;
+      std::set<int> tested;
+      for (const ResultRow* r : g.rows) tested.insert(r->horizon);
+      MarkdownTable table({{"N", Align::kRight},
+                           {"alpha", Align::kRight},
+                           {"bound V_inf/alpha", Align::kRight},
+                           {"N > N_vbar (B)"},
+                           {"N > N_vbar (A)"},
+                           {"measured max ratio", Align::kRight},
+                           {"converged", Align::kRight},
+                           {"x0 with V_inf <= vbar", Align::kRight}});
+      std::size_t skipped = 0;
+      for (const int n : tested) {
+        double alpha = kNaN;
+        try {
+          alpha = horizon::seed_performance_alpha(*gamma, *epsilon, *vbar, *c_e, *c_delta, n);
+        } catch (const Error&) {
+          continue;
+        }
+        const bool applies_b = n_b && n > *n_b;
+        const bool applies_a = n_a && n > *n_a;
+        if (!(alpha > 0.0) && !applies_b && !applies_a) {
+          ++skipped;
+          continue;
+        }
+        double worst = -std::numeric_limits<double>::infinity();
+        std::size_t converged = 0, total = 0, inside = 0;
+        for (const ResultRow* r : g.rows) {
+          if (r->horizon != n) continue;
+          ++total;
+          if (r->v_inf <= *vbar) ++inside;
+          if (r->status != kConverged) continue;
+          ++converged;
+          worst = std::max(worst, r->cost_ratio);
+        }
+        table.add_row({fmt::format("{}", n), format_cell(alpha, NumberKind::kRatio),
+                       alpha > 0.0 ? format_cell(1.0 / alpha, NumberKind::kRatio) : "none (alpha <= 0)",
+                       applies_b ? "yes" : "no", applies_a ? "yes" : "no",
+                       converged > 0 ? format_cell(worst, NumberKind::kValue) : "n/a",
+                       fmt::format("{}/{}", converged, total), fmt::format("{}/{}", inside, total)});
+      }
+      out += fmt::format("#### {}\n\n", markdown_code(g.terminal));
+      if (table.rows() == 0) {
+        out += fmt::format("alpha <= 0 at every tested horizon ({} tested), so the bound gives nothing.\n\n",
+                           tested.size());
+        continue;
+      }
+      out += table.render() + "\n";
+      if (skipped > 0)
+        out += fmt::format("{} tested horizon{} with alpha <= 0 and N <= N_vbar not listed.\n\n", skipped,
+                           skipped == 1 ? "" : "s");
+    }
+    if (out.empty()) return {};
+    return "### Performance bound of the seed's Theorem 5\n\n"
+           "alpha = c_V / (1 + c_e), c_V = 1 - c_N rho_gamma^(N - N_0) gamma (theory §5.1; the seed prints "
+           "the "
+           "reciprocal). The theorem states closed-loop cost <= V_inf / alpha only for N > N_vbar and "
+           "initial "
+           "states with V_N(x0) <= vbar; the last column uses V_inf(x0) <= vbar as the available proxy.\n\n" +
+           out;
+  }
+
+  // P = Hessian(V_f)(0) / 2 of each terminal (quadratic_parts.csv), compared with the first terminal of
+  // strategy `lqr` (the DARE solution of the linearisation).
+  std::string quadratic_parts_section(const std::string& system, const std::vector<Group>& groups) const {
+    if (!quadratic_parts_) return {};
+    const CsvTable& q = *quadratic_parts_;
+    const std::size_t sc = *q.column("system"), tc = *q.column("terminal"), stc = *q.column("strategy"),
+                      rc = *q.column("row");
+    std::vector<std::string> terminals;
+    std::map<std::string, Matrix> parts;
+    std::map<std::string, std::string> strategies;
+    for (const auto& g : groups) {
+      if (parts.contains(g.terminal)) continue;
+      std::map<long long, std::vector<double>> rows;
+      for (std::size_t r = 0; r < q.rows.size(); ++r) {
+        if (q.rows[r][sc] != system || q.rows[r][tc] != g.terminal) continue;
+        strategies[g.terminal] = q.rows[r][stc];
+        std::vector<double> values;
+        for (std::size_t j = rc + 1; j < q.header.size(); ++j) {
+          if (!q.rows[r][j].empty()) values.push_back(number(q, r, j));
+        }
+        rows[integer(q, r, rc)] = std::move(values);
+      }
+      if (rows.empty()) continue;
+      const auto n = static_cast<Eigen::Index>(rows.size());
+      Matrix P = Matrix::Zero(n, n);
+      Eigen::Index i = 0;
+      for (const auto& [index, values] : rows) {
+        for (Eigen::Index j = 0; j < n && j < static_cast<Eigen::Index>(values.size()); ++j)
+          P(i, j) = values[static_cast<std::size_t>(j)];
+        ++i;
+      }
+      terminals.push_back(g.terminal);
+      parts.emplace(g.terminal, std::move(P));
+    }
+    if (terminals.empty()) return {};
+    std::optional<std::string> reference;
+    for (const auto& t : terminals) {
+      if (!reference && strategies[t] == "lqr") reference = t;
+    }
+    std::string out = "### Quadratic part of the terminal costs\n\n";
+    std::vector<MarkdownColumn> columns{{"terminal"}, {"strategy"}};
+    if (reference)
+      columns.push_back({fmt::format("‖P − P_{}‖_F / ‖P_{}‖_F", *reference, *reference), Align::kRight});
+    columns.push_back({"eigenvalues of P", Align::kRight});
+    MarkdownTable table(columns);
+    std::string blocks;
+    for (const auto& t : terminals) {
+      const Matrix& P = parts.at(t);
+      std::vector<std::string> row{markdown_code(t), code_or_na(strategies[t])};
+      if (reference) {
+        const Matrix& R = parts.at(*reference);
+        row.push_back(R.rows() == P.rows() && R.norm() > 0
+                          ? format_cell((P - R).norm() / R.norm(), NumberKind::kRatio)
+                          : "n/a");
+      }
+      const Eigen::SelfAdjointEigenSolver<Matrix> eig(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
+      std::string values;
+      for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k)
+        values += (k == 0 ? "" : ", ") + format_cell(eig.eigenvalues()(k), NumberKind::kValue);
+      row.push_back(values);
+      table.add_row(std::move(row));
+      if (P.norm() == 0.0) continue;
+      blocks += fmt::format("{} ({}):\n", t, strategies[t]);
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        std::string line;
+        for (Eigen::Index j = 0; j < P.cols(); ++j)
+          line += fmt::format("{:>12}", format_cell(P(i, j), NumberKind::kValue));
+        blocks += line + "\n";
+      }
+      blocks += "\n";
+    }
+    out += table.render() + "\n";
+    out +=
+        "P = Hessian of V_f at the origin / 2: for x'Px exactly P, for a learned cost the weights of its "
+        "degree-2 features, for the finite tail the tail cost of the linearisation.\n\n";
+    if (!blocks.empty()) out += fenced(blocks, "text") + "\n";
+    return out;
+  }
+
+  // [[report.trajectories]] figures of this system: states and inputs of the listed terminals.
+  std::string figures_section(const std::string& system, const std::vector<Group>& groups) {
+    std::string out;
+    for (const auto& f : suite_.figures) {
+      if (f.system != system) continue;
+      const std::string where = fmt::format("N = {}, initial state {}", f.horizon, f.x0);
+      out += fmt::format("### Figure {}\n\n", markdown_code(f.label));
+      if (!f.title.empty()) out += markdown_escape(f.title) + "\n\n";
+      std::vector<LabeledTrajectory> trajectories;
+      std::vector<std::string> missing;
+      const std::vector<std::string>& wanted = f.terminals;
+      std::vector<std::string> labels;
+      if (wanted.empty()) {
+        for (const auto& g : groups) labels.push_back(g.terminal);
+      } else {
+        labels = wanted;
+      }
+      MarkdownTable table({{"terminal"}, {"status"}, {"cost ratio", Align::kRight}, {"scenario"}});
+      for (const auto& label : labels) {
+        const ResultRow* chosen = nullptr;
+        for (const auto& g : groups) {
+          if (g.terminal != label) continue;
+          for (const ResultRow* r : g.rows) {
+            if (r->horizon == f.horizon && r->x0 == f.x0 &&
+                (chosen == nullptr || r->profile < chosen->profile))
+              chosen = r;
+          }
+        }
+        const fs::path file =
+            fs::path(dir_) / "trajectories" / (chosen ? chosen->id + ".csv" : std::string());
+        if (chosen == nullptr || !fs::exists(file)) {
+          missing.push_back(label);
+          continue;
+        }
+        table.add_row({markdown_code(label), markdown_code(chosen->status),
+                       format_cell(as_optional(chosen->cost_ratio), NumberKind::kRatio),
+                       markdown_code(chosen->id)});
+        try {
+          trajectories.push_back({label, read_csv_file(file.string())});
+        } catch (const Error& e) {
+          note(fmt::format("trajectory of {} not plotted: {}", label, e.what()));
+        }
+      }
+      if (table.rows() > 0) out += table.render() + "\n";
+      if (!missing.empty()) {
+        std::string list;
+        for (const auto& m : missing) list += (list.empty() ? "" : ", ") + markdown_code(m);
+        out += fmt::format("No trajectory file at {} for: {}.\n\n", where, list);
+        note(fmt::format("figure {}: no trajectory file for {} terminal(s).", f.label, missing.size()));
+      }
+      if (trajectories.empty()) continue;
+      out += state_and_input_plots(trajectories, "figure-" + f.label + "_", "", system, where);
+    }
+    return out;
+  }
+
+  // The states plot and the inputs plot of `trajectories`, named PREFIX{states,inputs}SUFFIX.
+  std::string state_and_input_plots(const std::vector<LabeledTrajectory>& trajectories,
+                                    const std::string& prefix, const std::string& suffix,
+                                    const std::string& system, const std::string& where) {
+    std::string out;
+    for (const auto part : {TrajectoryPart::kStates, TrajectoryPart::kInputs}) {
+      const std::string what = part == TrajectoryPart::kStates ? "states" : "inputs";
+      const std::string name = prefix + what + suffix;
+      const std::string title = fmt::format("{}: closed-loop {}, {}", system, what, where);
+      try {
+        out += plot(trajectory_figure(name, title, trajectories, part), title);
+      } catch (const Error& e) {
+        note(fmt::format("{} not plotted: {}", title, e.what()));
+        out += failed_plot(plot_file_stem(name) + ".svg", title, e.what());
+      }
+    }
     return out;
   }
 
@@ -775,7 +1100,10 @@ class ReportWriter {
       out += plot(min_horizon_figure("min-horizon_" + system, system, entries),
                   fmt::format("{}: theoretical and empirical minimal horizons", system));
     }
-    out += trajectory_plots(system, groups, horizons, n_star);
+    // A system with [[report.trajectories]] figures shows those instead of the default selection.
+    const bool has_figures = std::any_of(suite_.figures.begin(), suite_.figures.end(),
+                                         [&](const SuiteInfo::Figure& f) { return f.system == system; });
+    if (!has_figures) out += trajectory_plots(system, groups, horizons, n_star);
     return out;
   }
 
@@ -834,18 +1162,27 @@ class ReportWriter {
       }
       return out;
     }
-    for (const auto part : {TrajectoryPart::kStates, TrajectoryPart::kInputs}) {
-      const bool states = part == TrajectoryPart::kStates;
-      const std::string what = states ? "states" : "inputs";
-      const std::string name = fmt::format("{}_{}", what, system);
-      const std::string title = fmt::format("{}: closed-loop {}, {}", system, what, where);
-      try {
-        out += plot(trajectory_figure(name, title, trajectories, part), title);
-      } catch (const Error& e) {
-        note(fmt::format("{} not plotted: {}", title, e.what()));
-        out += failed_plot(plot_file_stem(name) + ".svg", title, e.what());
-      }
+    return out + state_and_input_plots(trajectories, "", "_" + system, system, where);
+  }
+
+  // The points of a curve table: all of them when there are few, else the first, the last and every
+  // row where some series changes (the curves are step functions of integer horizons).
+  static std::string curve_table(const CsvTable& t) {
+    constexpr std::size_t kAllRows = 20;
+    std::vector<MarkdownColumn> columns;
+    for (const auto& h : t.header) columns.push_back({markdown_code(h), Align::kRight});
+    MarkdownTable table(columns);
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      bool show = t.rows.size() <= kAllRows || r == 0 || r + 1 == t.rows.size();
+      for (std::size_t c = 1; !show && c < t.header.size(); ++c) show = t.rows[r][c] != t.rows[r - 1][c];
+      if (!show) continue;
+      std::vector<std::string> row;
+      for (std::size_t c = 0; c < t.header.size(); ++c)
+        row.push_back(format_cell(optional_number(t, r, c), NumberKind::kValue));
+      table.add_row(std::move(row));
     }
+    std::string out = table.render() + "\n";
+    if (t.rows.size() > kAllRows) out += "Rows where a series changes, and the first and last row.\n\n";
     return out;
   }
 
@@ -885,6 +1222,7 @@ class ReportWriter {
                              format_cell(lo, NumberKind::kValue), format_cell(hi, NumberKind::kValue));
         }
         out += fmt::format("; series {}.\n\n", list);
+        out += curve_table(t);
         out += plot(curve_figure("curve_" + stem, stem, t, t.header[0], ys), fmt::format("curve {}", stem));
       } catch (const Error& e) {
         note(fmt::format("curve {} not plotted: {}", stem, e.what()));
@@ -902,6 +1240,8 @@ class ReportWriter {
   SuiteInfo suite_;
   std::map<Key, HorizonRow> horizons_;
   std::optional<CsvTable> certificates_;
+  std::optional<CsvTable> quadratic_parts_;
+  std::optional<std::string> notes_text_;
   std::optional<Environment> environment_;
   const Order* terminal_order_ = nullptr;
   std::vector<PlotResult> plots_;
