@@ -688,5 +688,25 @@ TEST(Report, TrajectoryFiguresFromTheSuite) {
   EXPECT_TRUE(found);
 }
 
+TEST(Report, HorizonMatchAgainstAReferenceClosedLoop) {
+  TempDir dir("match");
+  std::vector<std::string> rows = fixture_rows();
+  // zero at N = 20 is at least as good as lqr at N = 10 from both initial states (1.04 <= 1.05, 1.07
+  // <= 1.07); at N = 10 it is not (1.5 > 1.05), and at N = 5 it did not converge.
+  rows.push_back(result_row("00000000000000b5", "zero", 20, 0, "converged", "1.04", ""));
+  rows.push_back(result_row("00000000000000b6", "zero", 20, 1, "converged", "1.07", ""));
+  write_fixture(dir.path(), rows);
+  write_file(
+      dir.path() / "suite.toml",
+      "[suite]\nname = \"fixture\"\n\n[[system]]\nname = \"lin\"\n\n[[terminal]]\nname = \"zero\"\n\n"
+      "[[terminal]]\nname = \"lqr\"\n\n[[report.horizon_match]]\nsystem = \"lin\"\nterminal = \"lqr\"\n"
+      "horizon = 10\n");
+  (void)write_report(dir.path().string(), no_plots());
+  const std::string s = squash(read_file(dir.path() / "report.md"));
+  EXPECT_NE(s.find("### Horizon needed to match a reference closed loop"), std::string::npos) << s;
+  EXPECT_NE(s.find("Reference: cost ratio at most 1.07 over the 2 initial states."), std::string::npos) << s;
+  EXPECT_NE(s.find("| `zero` | 20 | 20 | 1.07 | 5..20 (3) |"), std::string::npos) << s;
+}
+
 }  // namespace
 }  // namespace tcbench

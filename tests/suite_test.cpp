@@ -303,6 +303,7 @@ TEST(SuiteParse, FullSuiteParsesEveryKey) {
   EXPECT_EQ(c.label, "fitted-B");
   ASSERT_EQ(c.x.size(), 93U);  // 0.05, 0.06, ..., 0.97 including both ends
   EXPECT_DOUBLE_EQ(c.x.front(), 0.05);
+  EXPECT_EQ(c.x[57], 0.62);  // rounded: the sum 0.05 + 57 * 0.01 alone is 0.6200000000000001
   EXPECT_NEAR(c.x.back(), 0.97, 1e-12);
   EXPECT_LE(c.x.back(), 0.97);
   EXPECT_DOUBLE_EQ(c.gamma, 24.4);
@@ -888,6 +889,10 @@ trajectory_files = "figures"
 label = "f"
 system = "orbital"
 horizon = 5
+[[report.horizon_match]]
+system = "orbital"
+terminal = "none"
+horizon = 5
 )";
   const std::string path = std::string(TCBENCH_SOURCE_DIR) + "/suites/t.toml";
   const SuiteSpec spec = parse_suite_string(text, path);
@@ -913,6 +918,8 @@ horizon = 5
   EXPECT_NE(spec.report.notes_text.find("gtest"), std::string::npos);
   ASSERT_EQ(spec.report.trajectories.size(), 1U);
   EXPECT_THAT(spec.report.trajectories[0].terminals, ElementsAre("none"));
+  ASSERT_EQ(spec.report.horizon_matches.size(), 1U);
+  EXPECT_TRUE(spec.report.horizon_matches[0].terminals.empty());  // every other terminal: none here
   // Only the figures' closed loops keep a trajectory file.
   EXPECT_FALSE(spec.report.all_trajectory_files);
   EXPECT_TRUE(spec.report.shows("orbital", "none", 5, 0));
@@ -963,6 +970,11 @@ TEST(SuiteErrors, CurvesFromCertificatesAndReport) {
   EXPECT_EQ(parse_error(head + "[[report.trajectories]]\nlabel = \"f\"\nsystem = \"orbital\"\nhorizon = 5\n"
                                "terminals = [\"lqr\"]\n"),
             "t.toml:18:14: unknown terminal label 'lqr' (valid: none)");
+  EXPECT_EQ(parse_error(head +
+                        "[[report.horizon_match]]\nsystem = \"orbital\"\nterminal = \"none\"\nhorizon = 7\n"),
+            "t.toml:17:11: terminal 'none' does not run system 'orbital' at horizon 7");
+  EXPECT_EQ(parse_error(head + "[[report.horizon_match]]\nsystem = \"orbitl\"\n"),
+            "t.toml:15:10: unknown system label 'orbitl' (did you mean 'orbital'?)");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -171,6 +171,12 @@ struct SuiteInfo {
     std::vector<std::string> terminals;  // empty: all
   };
   std::vector<Figure> figures;
+  struct Match {  // one [[report.horizon_match]]
+    std::string system, terminal;
+    int horizon = 0;
+    std::vector<std::string> terminals;  // empty: every other terminal
+  };
+  std::vector<Match> matches;
 };
 
 std::optional<std::string> read_text(const fs::path& path) {
@@ -225,6 +231,22 @@ SuiteInfo read_suite(const fs::path& path) {
           }
         }
         s.figures.push_back(std::move(f));
+      }
+    }
+    if (const toml::array* a = root["report"]["horizon_match"].as_array()) {
+      for (const auto& element : *a) {
+        const toml::table* t = element.as_table();
+        if (t == nullptr) continue;
+        SuiteInfo::Match m;
+        m.system = (*t)["system"].value_or(std::string());
+        m.terminal = (*t)["terminal"].value_or(std::string());
+        m.horizon = static_cast<int>((*t)["horizon"].value_or(std::int64_t{0}));
+        if (const toml::array* terms = (*t)["terminals"].as_array()) {
+          for (const auto& term : *terms) {
+            if (const auto v = term.value<std::string>()) m.terminals.push_back(*v);
+          }
+        }
+        s.matches.push_back(std::move(m));
       }
     }
   } catch (const toml::parse_error& e) {
@@ -682,6 +704,7 @@ class ReportWriter {
         "95th percentile.\n\n";
 
     out += ratio_by_horizon_section(groups, horizons, with_profile);
+    out += horizon_match_section(system, groups);
     out += performance_bound_section(system, groups);
     out += certificates_section(system, groups);
     out += quadratic_parts_section(system, groups);
@@ -732,6 +755,98 @@ class ReportWriter {
            "\nMedian of closed-loop cost / V_inf over the initial states that converged at that horizon (6 "
            "significant digits); "
            "`(k/n)`: only k of the n initial states converged; `none of n`: none did; empty: not run.\n\n";
+  }
+
+  // [[report.horizon_match]]: for each compared terminal, the smallest tested N at which it does at
+  // least as well as the reference closed loop from every initial state (converged, cost ratio <= the
+  // reference's at the same x0), and the smallest N from which on every larger tested N does too.
+  std::string horizon_match_section(const std::string& system, const std::vector<Group>& groups) const {
+    std::string out;
+    for (const auto& m : suite_.matches) {
+      if (m.system != system) continue;
+      std::map<std::size_t, double> reference;  // x0 -> cost ratio of the reference closed loop
+      std::size_t reference_rows = 0;
+      for (const auto& g : groups) {
+        if (g.terminal != m.terminal || g.profile != first_profile(groups)) continue;
+        for (const ResultRow* r : g.rows) {
+          if (r->horizon != m.horizon) continue;
+          ++reference_rows;
+          if (r->status == kConverged) reference[r->x0] = r->cost_ratio;
+        }
+      }
+      out += fmt::format("#### {} at N = {}\n\n", markdown_code(m.terminal), m.horizon);
+      if (reference.empty() || reference.size() < reference_rows) {
+        out += "The reference closed loop did not converge from every initial state: nothing to match.\n\n";
+        continue;
+      }
+      double worst = 0.0;
+      for (const auto& [x0, ratio] : reference) worst = std::max(worst, ratio);
+      std::vector<std::string> compared = m.terminals;
+      if (compared.empty()) {
+        for (const auto& g : groups) {
+          if (g.terminal != m.terminal &&
+              std::find(compared.begin(), compared.end(), g.terminal) == compared.end())
+            compared.push_back(g.terminal);
+        }
+      }
+      MarkdownTable table({{"terminal"},
+                           {"first N", Align::kRight},
+                           {"from N on", Align::kRight},
+                           {"max ratio at first N", Align::kRight},
+                           {"horizons tested"}});
+      for (const auto& label : compared) {
+        std::map<int, bool> ok;  // tested N -> matches from every initial state
+        std::map<int, double> worst_at;
+        for (const auto& g : groups) {
+          if (g.terminal != label || g.profile != first_profile(groups)) continue;
+          std::map<int, std::map<std::size_t, const ResultRow*>> by_n;
+          for (const ResultRow* r : g.rows) by_n[r->horizon][r->x0] = r;
+          for (const auto& [n, rows] : by_n) {
+            bool all = true;
+            double w = 0.0;
+            for (const auto& [x0, ratio] : reference) {
+              const auto it = rows.find(x0);
+              const bool match =
+                  it != rows.end() && it->second->status == kConverged && it->second->cost_ratio <= ratio;
+              all = all && match;
+              if (it != rows.end()) w = std::max(w, it->second->cost_ratio);
+            }
+            ok[n] = all;
+            worst_at[n] = w;
+          }
+        }
+        std::optional<int> first;
+        std::optional<int> from_on;
+        for (const auto& [n, good] : ok) {
+          if (good && !first) first = n;
+        }
+        for (auto it = ok.rbegin(); it != ok.rend() && it->second; ++it) from_on = it->first;
+        const std::string tested =
+            ok.empty() ? "none"
+                       : fmt::format("{}..{} ({})", ok.begin()->first, ok.rbegin()->first, ok.size());
+        table.add_row({markdown_code(label), first ? fmt::format("{}", *first) : "none",
+                       from_on ? fmt::format("{}", *from_on) : "none",
+                       first ? format_cell(worst_at[*first], NumberKind::kValue) : "n/a", tested});
+      }
+      out += fmt::format(
+          "Reference: cost ratio at most {} over the {} initial states. A terminal matches at N when it "
+          "converges from every initial state with a cost ratio no larger than the reference's at the same "
+          "initial state; `from N on`: every larger tested horizon matches too.\n\n",
+          format_cell(worst, NumberKind::kValue), reference.size());
+      out += table.render() + "\n";
+    }
+    if (out.empty()) return {};
+    return "### Horizon needed to match a reference closed loop\n\n" + out;
+  }
+
+  static std::string first_profile(const std::vector<Group>& groups) {
+    std::vector<std::string> profiles;
+    for (const auto& g : groups) {
+      if (!g.rows.empty()) profiles.push_back(g.profile);
+    }
+    if (profiles.empty()) return {};
+    profile_order().sort(profiles);
+    return profiles.front();
   }
 
   // The seed's Theorem 5 performance bound (theory §5.1, typo corrected): J_cl <= V_inf / alpha with
@@ -933,7 +1048,7 @@ class ReportWriter {
           continue;
         }
         table.add_row({markdown_code(label), markdown_code(chosen->status),
-                       format_cell(as_optional(chosen->cost_ratio), NumberKind::kRatio),
+                       format_cell(as_optional(chosen->cost_ratio), NumberKind::kValue),
                        markdown_code(chosen->id)});
         try {
           trajectories.push_back({label, read_csv_file(file.string())});

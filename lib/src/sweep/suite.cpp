@@ -1042,20 +1042,9 @@ class Parser {
       const toml::table& ct = expect_table(*n, cpath);
       check_keys(ct, cpath, {"system", "terminal"});
       CurveCertificateSource src;
-      const toml::node& sys = require(ct, cpath, "system");
-      src.system = expect_string(sys, child(cpath, "system"));
-      Names systems;
-      for (const auto& s : spec.systems) systems.push_back(s.label);
-      if (std::find(systems.begin(), systems.end(), src.system) == systems.end())
-        fail(at(sys), fmt::format("unknown system label '{}'{}", src.system, hint(src.system, systems)));
-      const toml::node& term = require(ct, cpath, "terminal");
-      src.terminal = expect_string(term, child(cpath, "terminal"));
-      Names terminals;
-      for (const auto& s : spec.terminals) terminals.push_back(s.label);
-      if (std::find(terminals.begin(), terminals.end(), src.terminal) == terminals.end()) {
-        fail(at(term),
-             fmt::format("unknown terminal label '{}'{}", src.terminal, hint(src.terminal, terminals)));
-      }
+      src.system = expect_system_label(require(ct, cpath, "system"), child(cpath, "system"), spec).label;
+      src.terminal =
+          expect_terminal_label(require(ct, cpath, "terminal"), child(cpath, "terminal"), spec).label;
       for (const auto& k : constants) {
         if (const auto* given = t.get(k)) {
           fail(at(*given), fmt::format("'{}' comes from the certificate; give either 'certificate' or the "
@@ -1160,7 +1149,11 @@ class Parser {
     }
     std::vector<double> out;
     const auto n = static_cast<std::size_t>(intervals) + 1;
-    for (std::size_t i = 0; i < n; ++i) out.push_back(std::min(from + static_cast<double>(i) * step, to));
+    for (std::size_t i = 0; i < n; ++i) {
+      // Rounded to 12 decimals so that 0.05 + 57 * 0.01 is 0.62, not 0.6200000000000001, in the tables.
+      const double c = std::round((from + static_cast<double>(i) * step) * 1e12) / 1e12;
+      out.push_back(std::min(c, to));
+    }
     return out;
   }
 
@@ -1171,7 +1164,7 @@ class Parser {
     const toml::node* node = root.get("report");
     if (node == nullptr) return;
     const toml::table& t = expect_table(*node, "report");
-    check_keys(t, "report", {"notes", "trajectories", "trajectory_files"});
+    check_keys(t, "report", {"notes", "trajectories", "trajectory_files", "horizon_match"});
     if (const auto* n = t.get("trajectory_files")) {
       spec.report.all_trajectory_files =
           expect_choice(*n, "report.trajectory_files", {"all", "figures"}) == "all";
@@ -1187,6 +1180,13 @@ class Parser {
       text << in.rdbuf();
       spec.report.notes_text = text.str();
     }
+    if (const auto* n = t.get("horizon_match")) {
+      const toml::array& a = expect_array_of_tables(*n, "report.horizon_match");
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        spec.report.horizon_matches.push_back(
+            parse_horizon_match(*a.get(i)->as_table(), element("report.horizon_match", i), spec));
+      }
+    }
     if (const auto* n = t.get("trajectories")) {
       const toml::array& a = expect_array_of_tables(*n, "report.trajectories");
       std::set<std::string> labels;
@@ -1201,6 +1201,70 @@ class Parser {
     }
   }
 
+  [[nodiscard]] HorizonMatchSpec parse_horizon_match(const toml::table& t, const std::string& path,
+                                                     const SuiteSpec& spec) const {
+    check_keys(t, path, {"system", "terminal", "horizon", "terminals"});
+    HorizonMatchSpec m;
+    m.location = at(t);
+    const SystemSpec& sys = expect_system_label(require(t, path, "system"), child(path, "system"), spec);
+    m.system = sys.label;
+    const toml::node& term_node = require(t, path, "terminal");
+    const TerminalSpec& ref = expect_terminal_label(term_node, child(path, "terminal"), spec);
+    m.terminal = ref.label;
+    const toml::node& h_node = require(t, path, "horizon");
+    m.horizon = static_cast<int>(expect_integer(h_node, child(path, "horizon"), 1, kMaxHorizon));
+    const auto& hs = ref.horizons_on(sys);
+    if (std::find(hs.begin(), hs.end(), m.horizon) == hs.end()) {
+      fail(at(h_node), fmt::format("terminal '{}' does not run system '{}' at horizon {}", ref.label,
+                                   sys.label, m.horizon));
+    }
+    if (const auto* n = t.get("terminals")) {
+      m.terminals = parse_terminal_labels(*n, child(path, "terminals"), spec);
+    } else {
+      for (const auto& term : spec.terminals) {
+        if (term.label != ref.label) m.terminals.push_back(term.label);
+      }
+    }
+    return m;
+  }
+
+  [[nodiscard]] const SystemSpec& expect_system_label(const toml::node& n, const std::string& path,
+                                                      const SuiteSpec& spec) const {
+    const std::string label = expect_string(n, path);
+    Names labels;
+    for (const auto& s : spec.systems) {
+      if (s.label == label) return s;
+      labels.push_back(s.label);
+    }
+    fail(at(n), fmt::format("unknown system label '{}'{}", label, hint(label, labels)));
+  }
+
+  [[nodiscard]] const TerminalSpec& expect_terminal_label(const toml::node& n, const std::string& path,
+                                                          const SuiteSpec& spec) const {
+    const std::string label = expect_string(n, path);
+    Names labels;
+    for (const auto& s : spec.terminals) {
+      if (s.label == label) return s;
+      labels.push_back(s.label);
+    }
+    fail(at(n), fmt::format("unknown terminal label '{}'{}", label, hint(label, labels)));
+  }
+
+  // A non-empty array of distinct terminal labels of the suite.
+  [[nodiscard]] Names parse_terminal_labels(const toml::node& node, const std::string& path,
+                                            const SuiteSpec& spec) const {
+    const toml::array& a = expect_array(node, path, "terminal labels");
+    Names out;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const toml::node& e = *a.get(i);
+      std::string label = expect_terminal_label(e, element(path, i), spec).label;
+      if (std::find(out.begin(), out.end(), label) != out.end())
+        fail(at(e), fmt::format("terminal '{}' is listed twice", label));
+      out.push_back(std::move(label));
+    }
+    return out;
+  }
+
   [[nodiscard]] TrajectoryFigureSpec parse_trajectory_figure(const toml::table& t, const std::string& path,
                                                              const SuiteSpec& spec) const {
     check_keys(t, path, {"label", "title", "system", "horizon", "x0_index", "terminals"});
@@ -1208,37 +1272,18 @@ class Parser {
     f.location = at(t);
     f.label = expect_label(require(t, path, "label"), child(path, "label"));
     if (const auto* n = t.get("title")) f.title = expect_string(*n, child(path, "title"));
-    const toml::node& sys_node = require(t, path, "system");
-    f.system = expect_string(sys_node, child(path, "system"));
-    const SystemSpec* sys = nullptr;
-    Names systems;
-    for (const auto& s : spec.systems) {
-      systems.push_back(s.label);
-      if (s.label == f.system) sys = &s;
-    }
-    if (sys == nullptr)
-      fail(at(sys_node), fmt::format("unknown system label '{}'{}", f.system, hint(f.system, systems)));
+    const SystemSpec* sys = &expect_system_label(require(t, path, "system"), child(path, "system"), spec);
+    f.system = sys->label;
     const toml::node& h_node = require(t, path, "horizon");
     f.horizon = static_cast<int>(expect_integer(h_node, child(path, "horizon"), 1, kMaxHorizon));
     if (const auto* n = t.get("x0_index")) {
       const auto count = static_cast<std::int64_t>(sys->initial_states.states.size());
       f.x0_index = static_cast<std::size_t>(expect_integer(*n, child(path, "x0_index"), 0, count - 1));
     }
-    Names terminals;
-    for (const auto& term : spec.terminals) terminals.push_back(term.label);
     if (const auto* n = t.get("terminals")) {
-      const toml::array& a = expect_array(*n, child(path, "terminals"), "terminal labels");
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        const toml::node& e = *a.get(i);
-        std::string label = expect_string(e, element(child(path, "terminals"), i));
-        if (std::find(terminals.begin(), terminals.end(), label) == terminals.end())
-          fail(at(e), fmt::format("unknown terminal label '{}'{}", label, hint(label, terminals)));
-        if (std::find(f.terminals.begin(), f.terminals.end(), label) != f.terminals.end())
-          fail(at(e), fmt::format("terminal '{}' is listed twice", label));
-        f.terminals.push_back(std::move(label));
-      }
+      f.terminals = parse_terminal_labels(*n, child(path, "terminals"), spec);
     } else {
-      f.terminals = terminals;
+      for (const auto& term : spec.terminals) f.terminals.push_back(term.label);
     }
     // Every terminal of the figure must run at this horizon, or its line would silently be missing.
     for (const auto& label : f.terminals) {

@@ -192,6 +192,16 @@ struct TrajectoryFigureSpec {
   SourceLocation location;
 };
 
+/// One [[report.horizon_match]]: which horizon each other terminal needs to be as good as a reference
+/// closed loop (e.g. the seed's "N = 45 without terminal cost matches AVI at N = 10").
+struct HorizonMatchSpec {
+  std::string system;                  ///< system label
+  std::string terminal;                ///< the reference terminal label
+  int horizon = 0;                     ///< the reference horizon
+  std::vector<std::string> terminals;  ///< the terminals compared (default: every other terminal)
+  SourceLocation location;
+};
+
 /// [report]: what the report adds beyond the sweep's files.
 struct ReportSpec {
   /// `notes`: a Markdown file (path relative to the suite file) included verbatim at the end of the
@@ -199,6 +209,7 @@ struct ReportSpec {
   std::string notes_path;
   std::string notes_text;
   std::vector<TrajectoryFigureSpec> trajectories;
+  std::vector<HorizonMatchSpec> horizon_matches;
   /// `trajectory_files`: "all" (default) writes trajectories/<id>.csv for every scenario; "figures"
   /// only for the scenarios the figures show (a full grid of trajectories can be tens of MB).
   bool all_trajectory_files = true;
