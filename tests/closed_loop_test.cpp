@@ -1,7 +1,10 @@
 // Closed loops against invariants: constraints hold, the MPC value decreases, failures are recorded.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "tcbench/closed_loop.hpp"
+#include "tcbench/error.hpp"
 #include "tcbench/lqr.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/reference.hpp"
@@ -109,6 +112,60 @@ TEST(ClosedLoop, StopPolicyStopsAtTheFirstFailure) {
   EXPECT_EQ(r.status, ClosedLoopStatus::kStopped);
   EXPECT_EQ(r.u.cols(), 2);
   EXPECT_EQ(r.steps.size(), 3u);
+}
+
+// A solver that always "succeeds" with zero inputs, so that the plant runs open loop; here straight
+// into the orbital model's singularity.
+class ZeroInputSolver final : public OcpSolver {
+ public:
+  OcpSolution solve(const Problem& problem, const TerminalCost&, const VectorView& x0, int horizon,
+                    const PrimalDual*) override {
+    OcpSolution s;
+    s.status = SolveStatus::kSuccess;
+    s.horizon = horizon;
+    s.u = Matrix::Zero(problem.nu(), horizon);
+    s.x = Matrix::Zero(problem.nx(), horizon + 1);
+    s.x.col(0) = x0;
+    return s;
+  }
+};
+
+TEST(ClosedLoop, AStateOutsideTheModelsDomainEndsTheLoopAsDiverged) {
+  const Problem p = make_problem("orbital", {{"x_max", 20.0}});
+  ZeroInputSolver solver;
+  ClosedLoopSettings settings;
+  settings.steps = 10;
+  settings.warm_start = false;
+  // One explicit Euler step with dt = 0.05 takes x1 from -0.5 to exactly -1, i.e. r = 0, where the
+  // gravity term r^-3 is infinite; the step after that produces NaN (0 * inf).
+  Vector x0(4);
+  x0 << -0.5, 0.0, -10.0, 0.0;
+  const ClosedLoopResult r = simulate_closed_loop(p, ZeroTerminalCost(), solver, x0, 5, settings);
+  EXPECT_EQ(r.status, ClosedLoopStatus::kDiverged);
+  EXPECT_EQ(to_string(r.status), "diverged");
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.x(0, 1), -1.0);
+  ASSERT_EQ(r.x.cols(), 3);  // x(0), x(1) and the non-finite x(2)
+  EXPECT_FALSE(r.x.col(2).allFinite());
+  EXPECT_EQ(r.final_state_norm, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(r.steps.size(), 2u);
+}
+
+TEST(ClosedLoop, TheTimeLimitStopsTheLoopAfterItsFirstStep) {
+  const Problem p = make_problem("orbital");
+  ZeroInputSolver solver;
+  ClosedLoopSettings settings;
+  settings.steps = 10;
+  settings.warm_start = false;
+  settings.time_limit_s = 1e-300;  // spent by the time any step has run
+  const ClosedLoopResult r = simulate_closed_loop(p, ZeroTerminalCost(), solver, orbital_x0(), 5, settings);
+  EXPECT_EQ(r.status, ClosedLoopStatus::kTimeLimit);
+  EXPECT_EQ(to_string(r.status), "time_limit");
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.x.cols(), 2);
+  settings.time_limit_s = 0.0;
+  EXPECT_THROW((void)simulate_closed_loop(p, ZeroTerminalCost(), solver, orbital_x0(), 5, settings), Error);
 }
 
 TEST(Quantile, InterpolatesOrderStatistics) {

@@ -111,6 +111,15 @@ TEST(CsvErrors, EmptyFile) {
   EXPECT_EQ(error_of("\n"), "t.csv:1: empty column name (column 1)");
 }
 
+TEST(CsvErrors, ASecondByteOrderMarkIsRefused) {
+  // Found by tests/fuzz/csv_fuzzer: the name kept its BOM, and writing the table back lost it.
+  EXPECT_EQ(error_of("\xEF\xBB\xBF\xEF\xBB\xBFh\n1\n"),
+            "t.csv:1: column name starts with a byte-order mark (column 1)");
+  EXPECT_EQ(error_of("\"\xEF\xBB\xBFh\",b\n1,2\n"),
+            "t.csv:1: column name starts with a byte-order mark (column 1)");
+  EXPECT_EQ(read_csv_string("\xEF\xBB\xBFh\n1\n", "t.csv").header, std::vector<std::string>{"h"});
+}
+
 TEST(CsvErrors, WrongNumberOfFields) {
   EXPECT_EQ(error_of("a,b\n1,2\n3\n"), "t.csv:3: row has 1 field, header has 2");
   EXPECT_EQ(error_of("a,b\n1,2,3\n"), "t.csv:2: row has 3 fields, header has 2");

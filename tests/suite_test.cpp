@@ -399,13 +399,13 @@ TEST(SuiteErrors, UnknownKeysSuggestTheClosestValidKey) {
   EXPECT_EQ(
       parse_error("[suite]\nname = \"t\"\ncolour = \"red\"\n"),
       "t.toml:3:1: unknown key 'colour' in [suite] (valid keys: name, description, steps, convergence_tol, "
-      "warm_start, on_failure, seed, max_scenarios)");
+      "warm_start, on_failure, seed, max_scenarios, scenario_time_limit)");
   EXPECT_EQ(parse_error("[suite]\nname = \"t\"\n[horizon]\nlist = [1]\n"),
             "t.toml:3:2: unknown key 'horizon' at the top level (did you mean 'horizons'?)");
   // The first unknown key in the file is reported, whatever the alphabetical order.
   EXPECT_EQ(parse_error("[suite]\nname = \"t\"\nzz = 1\naa = 2\n"),
             "t.toml:3:1: unknown key 'zz' in [suite] (valid keys: name, description, steps, convergence_tol, "
-            "warm_start, on_failure, seed, max_scenarios)");
+            "warm_start, on_failure, seed, max_scenarios, scenario_time_limit)");
   EXPECT_EQ(parse_error(R"([suite]
 name = "t"
 [solver.default]
@@ -988,6 +988,21 @@ TEST(ScenarioIds, ReorderedEquivalentFileGivesTheSameIds) {
   EXPECT_EQ(it->terminal_name, a[20].terminal_name);
   EXPECT_EQ(it->horizon, a[20].horizon);
   EXPECT_EQ(it->x0, a[20].x0);
+}
+
+TEST(ScenarioIds, TheScenarioTimeLimitIsAResourceLimitNotPartOfTheIds) {
+  const std::string base(kGrid);
+  const auto at = base.find("[suite]\n") + std::string("[suite]\n").size();
+  const std::string limited = base.substr(0, at) + "scenario_time_limit = 2.5\n" + base.substr(at);
+  const SuiteSpec spec = parse_suite_string(limited, "a.toml");
+  EXPECT_DOUBLE_EQ(spec.closed_loop.time_limit_s, 2.5);
+  EXPECT_EQ(parse_suite_string(kGrid, "a.toml").closed_loop.time_limit_s,
+            std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ids_of(expand(spec)), ids_of(expand(parse_suite_string(kGrid, "a.toml"))));
+  EXPECT_EQ(parse_error("[suite]\nname = \"t\"\nscenario_time_limit = 0\n"),
+            "t.toml:3:23: 'suite.scenario_time_limit' must be positive, got 0");
+  EXPECT_EQ(parse_error("[suite]\nname = \"t\"\nscenario_time_limit = inf\n"),
+            "t.toml:3:23: 'suite.scenario_time_limit' must be finite, got inf");
 }
 
 TEST(ScenarioIds, ContentChangesChangeTheIds) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "tcbench/report/csv.hpp"
 #include "test_support.hpp"
@@ -124,6 +125,59 @@ TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
   EXPECT_EQ(comparable(dir("cut")), partial);
   run("--jobs 2 --resume --out " + dir("cut"));
   EXPECT_EQ(comparable(dir("cut")), comparable(dir("full")));
+}
+
+// One uninterrupted run is the reference for three ways of stopping a sweep hard; after each,
+// --resume must give exactly the reference rows.
+TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
+  run("--jobs 2 --out " + dir("full"));
+  const auto full = comparable(dir("full"));
+  ASSERT_EQ(full.size(), 12u);
+
+  // Starts a slow run of the suite in the background (timing mode repeats every closed loop 5 times,
+  // so each scenario takes most of a second or more; the rows are the same), waits until its first row
+  // is on disk, so that the scenario loop is running, then runs `signals` with $pid set.
+  const auto interrupted_run = [&](const std::string& out, const std::string& signals) {
+    return run_command("(" + tcbench_binary() + " run " + suite_ + " --timing --timing-repeats 5 -q --out " +
+                           out + " & pid=$!; for i in $(seq 1200); do [ \"$(wc -l < " + out +
+                           "/results.csv 2>/dev/null)\" -ge 2 ] && break; sleep 0.05; done; " + signals +
+                           "; wait $pid; echo exit=$?)",
+                       true);
+  };
+
+  // First SIGTERM: no new scenarios. Second, 50 ms later, while a scenario is still running: drop it
+  // and exit at once with 128 + SIGTERM, saying how to resume.
+  const auto r = interrupted_run(dir("cut"), "kill -TERM $pid; sleep 0.05; kill -TERM $pid");
+  EXPECT_NE(r.out.find("exit=143"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stopping: no new scenarios"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("resume with: tcbench run " + suite_ + " --out " + dir("cut") + " --resume"),
+            std::string::npos)
+      << r.out;
+  const auto partial = comparable(dir("cut"));
+  EXPECT_GE(partial.size(), 1u);
+  EXPECT_LT(partial.size(), 12u);
+  run("--jobs 2 --resume --out " + dir("cut"));
+  EXPECT_EQ(comparable(dir("cut")), full);
+
+  // SIGKILL: no handler runs, so only what was on disk survives.
+  const auto k = interrupted_run(dir("killed"), "kill -KILL $pid");
+  EXPECT_NE(k.out.find("exit=137"), std::string::npos) << k.out;
+  EXPECT_GE(comparable(dir("killed")).size(), 1u);
+  run("--jobs 2 --resume --out " + dir("killed"));
+  EXPECT_EQ(comparable(dir("killed")), full);
+
+  // What a crash in the middle of writing a row leaves: complete rows, then part of one.
+  fs::create_directories(dir("crashed"));
+  std::ifstream in(dir("full") + "/results.csv", std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all_rows = text.str();
+  std::size_t cut = all_rows.size() - 1;
+  for (int rows = 0; rows < 4; ++rows) cut = all_rows.rfind('\n', cut - 1);
+  std::ofstream(dir("crashed") + "/results.csv", std::ios::binary) << all_rows.substr(0, cut + 1 + 20);
+  const std::string out = run("--jobs 2 --resume --out " + dir("crashed"));
+  EXPECT_NE(out.find("dropped an unfinished last row"), std::string::npos) << out;
+  EXPECT_EQ(comparable(dir("crashed")), full);
 }
 
 TEST_F(SweepTest, InvalidSuiteCreatesNothing) {

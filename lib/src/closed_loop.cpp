@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "tcbench/error.hpp"
+#include "tcbench/stopwatch.hpp"
 
 namespace tcbench {
 
@@ -14,6 +15,7 @@ std::optional<std::string> ClosedLoopSettings::validate() const {
   if (!(convergence_tol > 0.0) || !std::isfinite(convergence_tol)) {
     return fmt::format("convergence tolerance must be positive and finite, got {}", convergence_tol);
   }
+  if (!(time_limit_s > 0.0)) return fmt::format("time limit must be positive, got {}", time_limit_s);
   return std::nullopt;
 }
 
@@ -31,6 +33,8 @@ std::string_view to_string(ClosedLoopStatus status) {
       return "stopped";
     case ClosedLoopStatus::kDiverged:
       return "diverged";
+    case ClosedLoopStatus::kTimeLimit:
+      return "time_limit";
   }
   return "unknown";
 }
@@ -55,12 +59,18 @@ ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost
   int plan_age = 0;                 // steps since `plan` was computed
   PrimalDual warm;
   bool have_warm = false;
-  bool stopped = false, diverged = false;
+  bool stopped = false, diverged = false, out_of_time = false;
+  const Stopwatch watch;
   int k = 0;
   for (; k < K; ++k) {
     const Vector xk = r.x.col(k);
     if (!xk.allFinite()) {
       diverged = true;
+      break;
+    }
+    // Checked from the second step on, so that a loop always has its first solve on record.
+    if (k > 0 && watch.wall_s() > settings.time_limit_s) {
+      out_of_time = true;
       break;
     }
     r.max_constraint_violation = std::max(r.max_constraint_violation, sys.state_box().violation(xk));
@@ -126,12 +136,14 @@ ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost
 
   constexpr double kConstraintTol = 1e-6;  // Ipopt's bound_relax_factor lets iterates sit 1e-8 outside
   const bool constraints_held = r.max_constraint_violation <= kConstraintTol;
-  r.converged =
-      !diverged && !stopped && r.first_converged_step >= 0 && constraints_held && r.solver_failures == 0;
+  r.converged = !diverged && !stopped && !out_of_time && r.first_converged_step >= 0 && constraints_held &&
+                r.solver_failures == 0;
   if (diverged) {
     r.status = ClosedLoopStatus::kDiverged;
   } else if (stopped) {
     r.status = ClosedLoopStatus::kStopped;
+  } else if (out_of_time) {
+    r.status = ClosedLoopStatus::kTimeLimit;
   } else if (!constraints_held) {
     r.status = ClosedLoopStatus::kConstraintViolated;
   } else if (r.solver_failures > 0) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -20,7 +21,22 @@ namespace tcbench::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+// What the handler prints; filled before the handlers are installed, since a handler may only call
+// async-signal-safe functions (write, _exit).
+char g_stop_notice[256] = "";
+char g_drop_notice[1024] = "";
+
+void write_stderr(const char* text) { (void)!write(STDERR_FILENO, text, std::strlen(text)); }
+
+// First SIGINT/SIGTERM: start no new scenario, let the in-flight ones finish. Second: drop them and
+// exit at once. Nothing finished is lost either way: every finished row is already on disk.
+extern "C" void on_stop_signal(int signo) {
+  if (g_stop.exchange(true)) {
+    write_stderr(g_drop_notice);
+    _exit(128 + signo);
+  }
+  write_stderr(g_stop_notice);
+}
 
 struct RunArgs {
   std::string suite;
@@ -113,20 +129,32 @@ int run_suite(const RunArgs& a) {
   o.build_type = TCBENCH_BUILD_TYPE;
   o.suite_text = text.str();
 
+  const std::string resume_hint = fmt::format("tcbench run {} --out {} --resume{}", a.suite, o.out_dir,
+                                              a.shard.empty() ? "" : " --shard " + a.shard);
+  fmt::format_to_n(
+      g_stop_notice, sizeof g_stop_notice - 1,
+      "\nstopping: no new scenarios; waiting for the running ones (signal again to drop them)\n");
+  fmt::format_to_n(g_drop_notice, sizeof g_drop_notice - 1,
+                   "stopped: running scenarios dropped; finished ones are saved in {}/results.csv\n"
+                   "resume with: {}\n",
+                   o.out_dir, resume_hint);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   Progress progress(a.quiet);
   const SweepSummary s = run_sweep(spec, scenarios, o, &progress);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  if (s.dropped_partial_rows > 0) {
+    fmt::print(stderr, "resume: dropped an unfinished last row of {}/results.csv (cut off by a crash)\n",
+               o.out_dir);
+  }
 
   const ReportResult report = write_report(o.out_dir, ReportOptions{});
   if (s.interrupted) {
     fmt::print(stderr,
                "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"
-               "resume with: tcbench run {} --out {} --resume{}\n",
-               s.run, s.in_shard - s.skipped, o.out_dir, a.suite, o.out_dir,
-               a.shard.empty() ? "" : " --shard " + a.shard);
+               "resume with: {}\n",
+               s.run, s.in_shard - s.skipped, o.out_dir, resume_hint);
     return 130;
   }
   if (!a.quiet) {

@@ -3,6 +3,7 @@
 /// Receding-horizon simulation on the nominal model: at every step solve the OCP from the current
 /// state, apply the first input, shift the solution as the next warm start.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,6 +25,10 @@ struct ClosedLoopSettings {
   double convergence_tol = 1e-3;
   bool warm_start = true;
   FailurePolicy on_failure = FailurePolicy::kShiftedPlan;
+  /// Wall-clock budget of the whole loop in seconds: once spent, the loop stops before its next
+  /// step with status kTimeLimit (checked from step 1 on: the first step always runs). A resource limit, not
+  /// part of the experiment: it does not enter scenario ids. Infinity (the default) means no limit.
+  double time_limit_s = std::numeric_limits<double>::infinity();
   // The loop always runs `steps` steps unless it stops on failure, so that closed-loop costs are
   // comparable across strategies and horizons.
 
@@ -37,6 +42,7 @@ enum class ClosedLoopStatus {
   kSolverFailed,        ///< at least one solve failed (the run may still have converged on the fallback)
   kStopped,             ///< stopped early: failure with no plan left, or policy kStop
   kDiverged,            ///< the state became non-finite (left the model's domain)
+  kTimeLimit,           ///< stopped early because ClosedLoopSettings::time_limit_s was spent
 };
 std::string_view to_string(ClosedLoopStatus status);
 

@@ -185,6 +185,10 @@ CsvTable read_csv_string(std::string_view text, std::string source_name) {
 
   Parser parser(text, source);
   table.header = parser.record();
+  // A first name that still starts with U+FEFF would lose it when written back and read again (the
+  // reader takes a leading one for a byte-order mark): a doubly encoded file, refused.
+  if (table.header[0].starts_with(kBom))
+    fail(source, 1, "column name starts with a byte-order mark (column 1)");
   for (std::size_t i = 0; i < table.header.size(); ++i) {
     if (table.header[i].empty()) fail(source, 1, fmt::format("empty column name (column {})", i + 1));
     for (std::size_t j = 0; j < i; ++j) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -316,7 +317,7 @@ class Parser {
     const toml::table& t = expect_table(*node, "suite");
     check_keys(t, "suite",
                {"name", "description", "steps", "convergence_tol", "warm_start", "on_failure", "seed",
-                "max_scenarios"});
+                "max_scenarios", "scenario_time_limit"});
     spec.location = at(t);
     spec.max_scenarios_location = at(t);
 
@@ -344,6 +345,9 @@ class Parser {
     if (const auto* n = t.get("max_scenarios")) {
       spec.max_scenarios = static_cast<std::size_t>(expect_integer(*n, "suite.max_scenarios", 1, kInt64Max));
       spec.max_scenarios_location = at(*n);
+    }
+    if (const auto* n = t.get("scenario_time_limit")) {
+      spec.closed_loop.time_limit_s = expect_positive(*n, "suite.scenario_time_limit");
     }
     if (auto msg = spec.closed_loop.validate()) fail(at(t), *msg);
   }
@@ -1077,6 +1081,11 @@ SuiteSpec parse_suite_string(std::string_view text, std::string source_name) {
 }
 
 SuiteSpec parse_suite_file(const std::string& path) {
+  // An ifstream opens a directory without complaint and reads nothing from it.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SuiteError({path, 1, 1}, "cannot open the suite file: it is a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SuiteError({path, 1, 1}, "cannot open the suite file");
   std::ostringstream buffer;

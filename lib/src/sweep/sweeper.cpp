@@ -10,11 +10,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <string_view>
 #include <thread>
+
+#include <unistd.h>
 
 #include "tcbench/closed_loop.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
@@ -56,7 +60,9 @@ class RowSink {
     const std::string line = csv_line(fields);
     const std::lock_guard<std::mutex> lock(mutex_);
     std::fputs(line.c_str(), file_);  // csv_line ends the record
+    // On disk before the next scenario starts: a crash or kill loses at most the rows in flight.
     std::fflush(file_);
+    ::fsync(::fileno(file_));
   }
 
  private:
@@ -129,13 +135,55 @@ std::vector<std::string> result_row(const Scenario& s, int max_nx, const ClosedL
   return row;
 }
 
-std::set<std::string> existing_ids(const std::string& path) {
+// The ids already in results.csv, for --resume, after checking that the file belongs to this suite.
+// A row cut off by a crash (no final line feed) was never finished: it is dropped, everything before
+// it is kept. Throws, touching nothing, when the file is malformed elsewhere, has another header or
+// holds scenarios this suite does not have.
+std::set<std::string> resumable_ids(const std::string& path, const std::vector<std::string>& header,
+                                    const std::vector<Scenario>& all, std::size_t& dropped_partial_rows) {
   std::set<std::string> ids;
   if (!fs::exists(path)) return ids;
-  const CsvTable t = read_csv_file(path);
-  const auto col = t.column("scenario_id");
-  if (!col) throw Error(fmt::format("{}: no scenario_id column; not a tcbench results file", path));
-  for (const auto& row : t.rows) ids.insert(row[*col]);
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(fmt::format("{}: cannot read file", path));
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::size_t keep = text.size();
+  if (!text.empty() && text.back() != '\n') {
+    const auto last_lf = text.rfind('\n');
+    keep = last_lf == std::string::npos ? 0 : last_lf + 1;
+  }
+  if (keep == 0) {  // not even a complete header: start afresh
+    if (!text.empty()) {
+      dropped_partial_rows = 1;
+      fs::resize_file(path, 0);
+    }
+    return ids;
+  }
+  const CsvTable t = read_csv_string(std::string_view(text).substr(0, keep), path);
+  if (t.header != header) {
+    throw Error(
+        fmt::format("{}: its columns differ from this suite's results (written by another suite or "
+                    "tcbench version?); choose another --out",
+                    path));
+  }
+  std::set<std::string> known;
+  for (const auto& s : all) known.insert(s.id);
+  const std::size_t col = t.require_column("scenario_id");
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (!known.contains(t.rows[r][col])) {
+      throw Error(
+          fmt::format("{}: scenario {} is not in this suite (the suite changed or the directory "
+                      "belongs to another one); choose another --out",
+                      t.location(r), t.rows[r][col]));
+    }
+    ids.insert(t.rows[r][col]);
+  }
+  if (keep < text.size()) {
+    dropped_partial_rows = 1;
+    fs::resize_file(path, keep);
+  }
   return ids;
 }
 
@@ -248,14 +296,26 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
     throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
                             results_path));
   }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(fmt::format("cannot create output directory {}: {}", dir.string(), ec.message()));
-  if (options.write_trajectories) fs::create_directories(dir / "trajectories", ec);
-
   const std::vector<Scenario> shard = select_shard(all, options.shard_index, options.shard_count);
   summary.in_shard = shard.size();
-  const std::set<std::string> done = options.resume ? existing_ids(results_path) : std::set<std::string>{};
+  const int max_nx = max_state_dim(spec);
+  const std::set<std::string> done =
+      options.resume ? resumable_ids(results_path, results_header(max_nx), all, summary.dropped_partial_rows)
+                     : std::set<std::string>{};
+  // Create and open everything that must be writable before the (possibly long) training, so that an
+  // unwritable DIR fails at once; a directory created here is removed again then.
+  std::error_code ec;
+  const bool dir_existed = fs::exists(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(fmt::format("cannot create output directory {}: {}", dir.string(), ec.message()));
+  std::unique_ptr<RowSink> sink;
+  try {
+    sink = std::make_unique<RowSink>(results_path, results_header(max_nx));
+  } catch (const Error&) {
+    if (!dir_existed) fs::remove_all(dir, ec);
+    throw;
+  }
+  if (options.write_trajectories) fs::create_directories(dir / "trajectories", ec);
   std::vector<const Scenario*> todo;
   for (const auto& s : shard) {
     if (!done.contains(s.id)) todo.push_back(&s);
@@ -270,6 +330,8 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   std::map<std::string, std::size_t> training_of;
   std::vector<Training> trainings;
   for (const auto& s : shard) {
+    // Training can take minutes; a stop request ends it here and the scenario loop starts nothing.
+    if (options.stop && options.stop->load()) break;
     if (training_of.contains(s.training_id)) continue;
     training_of.emplace(s.training_id, trainings.size());
     Training t{s.system_label, s.terminal_label, s.terminal_name, nullptr, {}};
@@ -287,8 +349,6 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   const int threads = options.timing ? 1 : (options.jobs > 0 ? options.jobs : hw);
   summary.threads = threads;
   summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
-  const int max_nx = max_state_dim(spec);
-  RowSink sink(results_path, results_header(max_nx));
   if (observer) observer->on_start(todo.size(), summary.skipped);
 
   tbb::task_arena arena(threads);
@@ -370,7 +430,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
               }
             }
             if (status == "error") ++errors;
-            sink.write(row);
+            sink->write(row);
             const std::size_t n = ++finished;
             if (observer) observer->on_scenario_done(n, todo.size(), status);
           }

@@ -21,6 +21,7 @@
 ///   * "quote inside unquoted field N"                 (e.g. `ab"c`; fields count from 1)
 ///   * "carriage return not followed by line feed"     (a bare CR outside quotes)
 ///   * "empty column name (column N)", "duplicate column name 'x' (columns I and J)"   (header only)
+///   * "column name starts with a byte-order mark (column 1)"   (a second BOM, or a quoted one)
 ///   * "row has N fields, header has M"                (LINE: where the record starts)
 /// The reader is a single forward pass without recursion: it terminates on every input in time
 /// linear in its size and never reads out of bounds.

@@ -57,14 +57,17 @@ struct SweepSummary {
   std::size_t run = 0;        ///< run now
   std::size_t converged = 0;  ///< among those run now
   std::size_t errors = 0;     ///< rows with status "error" among those run now
+  /// 1 when --resume found a last row cut off by a crash (no final line feed) and dropped it.
+  std::size_t dropped_partial_rows = 0;
   bool interrupted = false;
   double wall_s = 0.0;
   int threads = 1;
   std::string timing_mode;  ///< "parallel-throughput" or "serial-timing"
 };
 
-/// Throws tcbench::Error when DIR cannot be created or written, or when it already holds results and
-/// `resume` is false (nothing is touched then).
+/// Throws tcbench::Error when DIR cannot be created or written, when it already holds results and
+/// `resume` is false, or, with `resume`, when DIR/results.csv is malformed, has other columns or
+/// holds scenarios that are not in `scenarios` (nothing is touched then).
 SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios,
                        const SweepOptions& options, SweepObserver* observer = nullptr);
 

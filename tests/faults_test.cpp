@@ -1,0 +1,188 @@
+// Numerical faults injected into real sweeps through the tcbench binary (docs/robustness.md,
+// "Numerical faults"): a state at the model's singularity, Ipopt iteration and CPU-time limits, a
+// per-scenario time limit, training that does not converge and training that fails. Each becomes a
+// documented status in its rows, the sweep goes on and finishes with status 0, and the report counts
+// and lists the rows.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "tcbench/report/csv.hpp"
+#include "test_support.hpp"
+
+namespace tcbench {
+namespace {
+namespace fs = std::filesystem;
+using test::run_command;
+using test::tcbench_binary;
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("tcbench-faults-" + std::to_string(::getpid()) + "-" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // Runs the suite text; returns results.csv keyed by (terminal, solver_profile, x0_index).
+  std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>> sweep(
+      const std::string& suite) {
+    std::ofstream(root_ / "suite.toml") << suite;
+    const auto r = run_command(tcbench_binary() + " run " + (root_ / "suite.toml").string() +
+                                   " -q --jobs 2 --out " + (root_ / "out").string(),
+                               true);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    const CsvTable t = read_csv_file((root_ / "out" / "results.csv").string());
+    std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>> rows;
+    for (const auto& row : t.rows) {
+      std::map<std::string, std::string> named;
+      for (std::size_t c = 0; c < t.header.size(); ++c) named[t.header[c]] = row[c];
+      rows[{named["terminal"], named["solver_profile"], named["x0_index"]}] = named;
+    }
+    return rows;
+  }
+  [[nodiscard]] std::string report() const {
+    std::ifstream in(root_ / "out" / "report.md");
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  fs::path root_;
+};
+
+// x0 index 0 sits exactly at the orbital model's singularity r = 0 (x1 = -1, admitted by x_max = 1.5):
+// the dynamics give inf/NaN there. Index 1 is an ordinary state.
+const char* kSolverFaults = R"([suite]
+name = "faults"
+steps = 30
+
+[solver.one-iter]
+max_iter = 1
+
+[solver.no-time]
+max_cpu_time = 1e-9
+
+[[system]]
+name = "orbital"
+params = { x_max = 1.5 }
+initial_states = [[-1, 0, 0, 0], [0.4, -0.4, 0, 0]]
+
+[[terminal]]
+name = "lqr"
+
+[horizons]
+list = [5]
+
+[studies]
+solver_profiles = ["default", "one-iter", "no-time"]
+)";
+
+TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
+  auto rows = sweep(kSolverFaults);
+  ASSERT_EQ(rows.size(), 6u);
+  for (const char* profile : {"default", "one-iter", "no-time"}) {
+    SCOPED_TRACE(profile);
+    // At r = 0 the very first solve meets a non-finite function value, so the loop has no plan to
+    // fall back on: it stops at step 0, and the reference solve reports the same Ipopt status.
+    auto& singular = rows[{"lqr", profile, "0"}];
+    EXPECT_EQ(singular["status"], "stopped");
+    EXPECT_EQ(singular["converged"], "false");
+    EXPECT_EQ(singular["solver_failures"], "1");
+    EXPECT_EQ(singular["v_inf_status"], "invalid_number_detected");
+    EXPECT_EQ(singular["cost_ratio"], "");
+    EXPECT_EQ(singular["message"], "");
+  }
+  // The ordinary state: a normal loop with the default profile (30 steps are too few to converge) ...
+  EXPECT_EQ((rows[{"lqr", "default", "1"}]["status"]), "not_converged");
+  EXPECT_EQ((rows[{"lqr", "default", "1"}]["v_inf_status"]), "success");
+  EXPECT_EQ((rows[{"lqr", "default", "1"}]["solver_failures"]), "0");
+  // ... and the Ipopt limits: a cold first solve cannot finish in one iteration or in 1e-9 s of CPU.
+  EXPECT_EQ((rows[{"lqr", "one-iter", "1"}]["status"]), "stopped");
+  EXPECT_EQ((rows[{"lqr", "one-iter", "1"}]["v_inf_status"]), "max_iterations");
+  EXPECT_EQ((rows[{"lqr", "no-time", "1"}]["status"]), "stopped");
+  EXPECT_EQ((rows[{"lqr", "no-time", "1"}]["v_inf_status"]), "max_cpu_time");
+
+  const std::string md = report();
+  EXPECT_NE(md.find("| `stopped`             |         5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `not_converged`       |         1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("6 scenarios did not converge:"), std::string::npos) << md;
+}
+
+TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {
+  std::string suite = kSolverFaults;
+  suite.replace(suite.find("steps = 30"), 10, "steps = 30\nscenario_time_limit = 1e-6");
+  auto rows = sweep(suite);
+  ASSERT_EQ(rows.size(), 6u);
+  // The ordinary state's first solve takes far longer than a microsecond, so the loop stops before
+  // step 1 at the latest; the singular state stops (solver failure) before the limit matters.
+  auto& limited = rows[{"lqr", "default", "1"}];
+  EXPECT_EQ(limited["status"], "time_limit");
+  EXPECT_EQ(limited["converged"], "false");
+  EXPECT_EQ(limited["v_inf_status"], "success");  // the reference solve is not limited
+  EXPECT_EQ((rows[{"lqr", "default", "0"}]["status"]), "stopped");
+  const std::string md = report();
+  // Not one of the seven statuses the table always lists: it is added because it occurred.
+  EXPECT_NE(md.find("| `time_limit`          |         1 |"), std::string::npos) << md;
+}
+
+TEST_F(Faults, TrainingThatDoesNotConvergeOrFailsIsRecordedAndTheSweepGoesOn) {
+  auto rows = sweep(R"([suite]
+name = "training-faults"
+steps = 20
+
+[[system]]
+name = "orbital"
+initial_states = [[0.4, -0.4, 0, 0]]
+
+[[terminal]]
+name = "avi"
+label = "avi-one-iteration"
+options = { max_iterations = 1, eval_samples = 50, epsilon_directions = 50, sphere_samples = 20 }
+
+[[terminal]]
+name = "avi"
+label = "avi-underdetermined"
+options = { train_samples = 5 }
+
+[[terminal]]
+name = "lqr"
+
+[horizons]
+list = [5]
+)");
+  ASSERT_EQ(rows.size(), 3u);
+  // Value iteration stopped by max_iterations: the loops run with the cost it reached, and the
+  // certificate says the tolerance was not reached.
+  EXPECT_EQ((rows[{"avi-one-iteration", "default", "0"}]["status"]), "not_converged");
+  // Training that throws: an error row naming the cause, for every scenario of that terminal.
+  auto& failed = rows[{"avi-underdetermined", "default", "0"}];
+  EXPECT_EQ(failed["status"], "error");
+  EXPECT_EQ(
+      failed["message"],
+      "training failed: strategy 'avi': option 'train_samples' (5) must be >= the number of basis functions "
+      "(30) for a well-posed fit");
+  EXPECT_EQ((rows[{"lqr", "default", "0"}]["status"]), "not_converged");
+
+  const CsvTable certs = read_csv_file((root_ / "out" / "certificates.csv").string());
+  const std::size_t c_term = certs.require_column("terminal"), c_ok = certs.require_column("checks_passed"),
+                    c_err = certs.require_column("error");
+  std::map<std::string, std::pair<std::string, std::string>> by_terminal;
+  for (const auto& row : certs.rows) by_terminal[row[c_term]] = {row[c_ok], row[c_err]};
+  EXPECT_EQ(by_terminal["avi-one-iteration"].first, "false");
+  EXPECT_EQ(by_terminal["avi-one-iteration"].second, "");
+  EXPECT_EQ(by_terminal["avi-underdetermined"].first, "false");
+  EXPECT_NE(by_terminal["avi-underdetermined"].second.find("train_samples"), std::string::npos);
+  EXPECT_EQ(by_terminal["lqr"].first, "true");
+  EXPECT_NE(report().find("| `error`               |         1 |"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tcbench
