@@ -68,6 +68,8 @@ std::vector<BadFile> bad_files() {
       {"nul", std::string("[suite]\nname = \"b\"\0\n", 20),
        "2:11: syntax error while parsing key-value pair: expected a comment or whitespace, saw '\\u0000'"},
       {"empty", "", "1:1: missing required table [suite]"},
+      {"quoted-line-break", "[suite]\nname = \"probe\"\nwarm_start = t\n",
+       "3:15: syntax error while parsing boolean: expected 'true', saw 't\\n'"},
       {"bad-utf8", "[suite]\nname = \"\xff\xfe\"\n", "2:8: syntax error: Encountered invalid utf-8 sequence"},
       {"huge-integer", replaced("steps = 20", "steps = 99999999999999999999"),
        "3:29: syntax error while parsing decimal integer: '99999999999999999999' is not representable in 64 "

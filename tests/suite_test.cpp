@@ -393,6 +393,16 @@ TEST(SuiteErrors, SyntaxErrorsCarryTomlPositions) {
       "t.toml:3:14: syntax error while parsing floating-point: '1e400' could not be interpreted as a value");
 }
 
+TEST(SuiteErrors, MessagesStayOnOneLineWhateverTheyQuote) {
+  // Found by tests/fuzz/suite_fuzzer: toml++ quotes what it saw, here a line break.
+  EXPECT_EQ(parse_error("[suite]\nname = \"t\"\nwarm_start = t\n"),
+            "t.toml:3:15: syntax error while parsing boolean: expected 'true', saw 't\\n'");
+  // A quoted key may hold any character; it is named escaped.
+  EXPECT_EQ(parse_error("[suite]\nname = \"t\"\n\"st\\neps\\t\\u0001\" = 1\n"),
+            "t.toml:3:1: unknown key 'st\\neps\\t\\x01' in [suite] (valid keys: name, description, steps, "
+            "convergence_tol, warm_start, on_failure, seed, max_scenarios, scenario_time_limit)");
+}
+
 TEST(SuiteErrors, UnknownKeysSuggestTheClosestValidKey) {
   EXPECT_EQ(parse_error("[suite]\nname = \"t\"\nstpes = 150\n"),
             "t.toml:3:1: unknown key 'stpes' in [suite] (did you mean 'steps'?)");

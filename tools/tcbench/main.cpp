@@ -1,11 +1,13 @@
 // tcbench: benchmarks terminal-cost strategies for nonlinear MPC. One file per verb; this file only
-// dispatches and turns errors into exit codes (0 ok, 1 failure, 2 usage or input error).
+// dispatches and turns errors into exit codes (0 ok, 1 failure, 2 usage or input error); every error
+// is printed as one line.
 #include <fmt/format.h>
 
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/one_line.hpp"
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
@@ -27,7 +29,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
   }
   try {
@@ -35,13 +37,13 @@ int main(int argc, char** argv) {
       if (app.got_subcommand(name)) return run();
     }
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
   } catch (const tcbench::Error& e) {
-    std::fprintf(stderr, "tcbench: %s\n", e.what());
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tcbench: internal error: %s\n", e.what());
+    std::fprintf(stderr, "tcbench: internal error: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitFailure;
   }
   return kExitUsage;

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "sweep/canonical.hpp"
+#include "tcbench/one_line.hpp"
 #include "tcbench/sweep/scenario.hpp"
 
 namespace tcbench {
@@ -24,9 +25,11 @@ namespace tcbench {
 std::string SourceLocation::to_string() const { return fmt::format("{}:{}:{}", file, line, column); }
 
 SuiteError::SuiteError(SourceLocation location, const std::string& message)
-    : Error(fmt::format("{}: {}", location.to_string(), message)),
+    // Messages quote the file's text (toml++'s "saw '...'", key names, strings), which may hold line
+    // breaks: escaped, so that every error stays on one line.
+    : Error(fmt::format("{}: {}", one_line(location.to_string()), one_line(message))),
       location_(std::move(location)),
-      message_(message) {}
+      message_(one_line(message)) {}
 
 const SolverProfile* SuiteSpec::find_solver_profile(std::string_view profile_name) const {
   for (const auto& p : solver_profiles) {
