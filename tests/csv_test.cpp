@@ -111,6 +111,11 @@ TEST(CsvErrors, EmptyFile) {
   EXPECT_EQ(error_of("\n"), "t.csv:1: empty column name (column 1)");
 }
 
+TEST(CsvErrors, MessagesStayOnOneLine) {
+  // Found by tests/fuzz/csv_fuzzer: the duplicate name quoted in the message held a line break.
+  EXPECT_EQ(error_of("\"a\nb\",\"a\nb\"\n"), "t.csv:1: duplicate column name 'a\\nb' (columns 1 and 2)");
+}
+
 TEST(CsvErrors, ASecondByteOrderMarkIsRefused) {
   // Found by tests/fuzz/csv_fuzzer: the name kept its BOM, and writing the table back lost it.
   EXPECT_EQ(error_of("\xEF\xBB\xBF\xEF\xBB\xBFh\n1\n"),

@@ -11,12 +11,14 @@
 #include <utility>
 
 #include "tcbench/error.hpp"
+#include "tcbench/one_line.hpp"
 
 namespace tcbench {
 namespace {
 
 [[noreturn]] void fail(const std::string& source, std::size_t line, const std::string& what) {
-  throw Error(fmt::format("{}:{}: {}", source, line, what));
+  // `what` may quote a field, and a quoted field may hold line breaks: escaped to keep one line.
+  throw Error(fmt::format("{}:{}: {}", source, line, one_line(what)));
 }
 
 bool is_continuation(unsigned char c) { return c >= 0x80 && c <= 0xBF; }
