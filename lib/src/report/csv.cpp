@@ -11,12 +11,14 @@
 #include <utility>
 
 #include "tcbench/error.hpp"
+#include "tcbench/one_line.hpp"
 
 namespace tcbench {
 namespace {
 
 [[noreturn]] void fail(const std::string& source, std::size_t line, const std::string& what) {
-  throw Error(fmt::format("{}:{}: {}", source, line, what));
+  // `what` may quote a field, and a quoted field may hold line breaks: escaped to keep one line.
+  throw Error(fmt::format("{}:{}: {}", source, line, one_line(what)));
 }
 
 bool is_continuation(unsigned char c) { return c >= 0x80 && c <= 0xBF; }
@@ -185,6 +187,10 @@ CsvTable read_csv_string(std::string_view text, std::string source_name) {
 
   Parser parser(text, source);
   table.header = parser.record();
+  // A first name that still starts with U+FEFF would lose it when written back and read again (the
+  // reader takes a leading one for a byte-order mark): a doubly encoded file, refused.
+  if (table.header[0].starts_with(kBom))
+    fail(source, 1, "column name starts with a byte-order mark (column 1)");
   for (std::size_t i = 0; i < table.header.size(); ++i) {
     if (table.header[i].empty()) fail(source, 1, fmt::format("empty column name (column {})", i + 1));
     for (std::size_t j = 0; j < i; ++j) {

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "sweep/canonical.hpp"
+#include "tcbench/one_line.hpp"
 #include "tcbench/sweep/scenario.hpp"
 
 namespace tcbench {
@@ -24,9 +25,11 @@ namespace tcbench {
 std::string SourceLocation::to_string() const { return fmt::format("{}:{}:{}", file, line, column); }
 
 SuiteError::SuiteError(SourceLocation location, const std::string& message)
-    : Error(fmt::format("{}: {}", location.to_string(), message)),
+    // Messages quote the file's text (toml++'s "saw '...'", key names, strings), which may hold line
+    // breaks: escaped, so that every error stays on one line.
+    : Error(fmt::format("{}: {}", one_line(location.to_string()), one_line(message))),
       location_(std::move(location)),
-      message_(message) {}
+      message_(one_line(message)) {}
 
 const SolverProfile* SuiteSpec::find_solver_profile(std::string_view profile_name) const {
   for (const auto& p : solver_profiles) {
@@ -373,7 +376,7 @@ class Parser {
     const toml::table& t = expect_table(*node, "suite");
     check_keys(t, "suite",
                {"name", "description", "steps", "convergence_tol", "warm_start", "on_failure", "seed",
-                "max_scenarios"});
+                "max_scenarios", "scenario_time_limit"});
     spec.location = at(t);
     spec.max_scenarios_location = at(t);
 
@@ -401,6 +404,9 @@ class Parser {
     if (const auto* n = t.get("max_scenarios")) {
       spec.max_scenarios = static_cast<std::size_t>(expect_integer(*n, "suite.max_scenarios", 1, kInt64Max));
       spec.max_scenarios_location = at(*n);
+    }
+    if (const auto* n = t.get("scenario_time_limit")) {
+      spec.closed_loop.time_limit_s = expect_positive(*n, "suite.scenario_time_limit");
     }
     if (auto msg = spec.closed_loop.validate()) fail(at(t), *msg);
   }
@@ -1346,6 +1352,11 @@ SuiteSpec parse_suite_string(std::string_view text, std::string source_name) {
 }
 
 SuiteSpec parse_suite_file(const std::string& path) {
+  // An ifstream opens a directory without complaint and reads nothing from it.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SuiteError({path, 1, 1}, "cannot open the suite file: it is a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SuiteError({path, 1, 1}, "cannot open the suite file");
   std::ostringstream buffer;
