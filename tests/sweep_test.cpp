@@ -136,10 +136,11 @@ TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
 
   // Starts a slow run of the suite in the background (timing mode repeats every closed loop 5 times,
   // so each scenario takes most of a second or more; the rows are the same), waits until its first row
-  // is on disk, so that the scenario loop is running, then runs `signals` with $pid set.
+  // is on disk (waiting up to 5 minutes, for the sanitizer builds), so that the scenario loop is
+  // running, then runs `signals` with $pid set.
   const auto interrupted_run = [&](const std::string& out, const std::string& signals) {
     return run_command("(" + tcbench_binary() + " run " + suite_ + " --timing --timing-repeats 5 -q --out " +
-                           out + " & pid=$!; for i in $(seq 1200); do [ \"$(wc -l < " + out +
+                           out + " & pid=$!; for i in $(seq 6000); do [ \"$(wc -l < " + out +
                            "/results.csv 2>/dev/null)\" -ge 2 ] && break; sleep 0.05; done; " + signals +
                            "; wait $pid; echo exit=$?)",
                        true);
