@@ -4,6 +4,8 @@
 // documented status in its rows, the sweep goes on and finishes with status 0, and the report counts
 // and lists the rows.
 #include <gtest/gtest.h>
+
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -128,9 +130,16 @@ TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {
   EXPECT_EQ(limited["converged"], "false");
   EXPECT_EQ(limited["v_inf_status"], "success");  // the reference solve is not limited
   EXPECT_EQ((rows[{"lqr", "default", "0"}]["status"]), "stopped");
+  // Which of the two limits ends the no-time profile's loop (its per-solve max_cpu_time or the
+  // scenario limit) depends on timing, so the report is checked against the rows, not a fixed count.
+  std::size_t limited_rows = 0;
+  for (auto& [key, row] : rows) limited_rows += row["status"] == "time_limit" ? 1 : 0;
   const std::string md = report();
   // Not one of the seven statuses the table always lists: it is added because it occurred.
-  EXPECT_NE(md.find("| `time_limit`          |         1 |"), std::string::npos) << md;
+  const std::size_t line = md.find("| `time_limit`");
+  ASSERT_NE(line, std::string::npos) << md;
+  const std::string status_row = md.substr(line, md.find('\n', line) - line);
+  EXPECT_NE(status_row.find(fmt::format("| {:>9} |", limited_rows)), std::string::npos) << status_row;
 }
 
 TEST_F(Faults, TrainingThatDoesNotConvergeOrFailsIsRecordedAndTheSweepGoesOn) {
