@@ -37,6 +37,10 @@ if(TCBENCH_SANITIZE)
   target_compile_options(tcbench_warnings INTERFACE -fsanitize=${TCBENCH_SANITIZE} -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=all)
   target_link_options(tcbench_warnings INTERFACE -fsanitize=${TCBENCH_SANITIZE})
+  # Code that must know it runs under a sanitizer (the tests that count heap allocations by
+  # replacing malloc, which cannot coexist with the sanitizers' own allocators) tests this one
+  # macro: GCC defines __SANITIZE_ADDRESS__, clang 14 only answers __has_feature.
+  target_compile_definitions(tcbench_warnings INTERFACE TCBENCH_SANITIZED=1)
 endif()
 
 add_subdirectory(lib)

@@ -20,7 +20,7 @@
 // ---------------------------------------------------------------------------------------------
 // Heap-allocation counter: glibc lets the executable replace malloc and friends; the replacements
 // forward to glibc's own implementation. Not under sanitizers, which interpose malloc themselves.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__GLIBC__) && !defined(TCBENCH_SANITIZED)
 #define TCBENCH_COUNT_MALLOC 1
 extern "C" {
 void* __libc_malloc(std::size_t);

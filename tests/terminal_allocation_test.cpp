@@ -1,7 +1,8 @@
 // The hot paths of the learned terminal costs do not allocate: BasisTerminalCost value/gradient/Hessian
 // (evaluated inside the OCP solver callbacks, tcbench/terminal/terminal_cost.hpp) and the greedy Newton
 // solve with a prepared workspace. Heap allocations are counted by interposing malloc (glibc only:
-// Eigen allocates through malloc directly, so counting operator new would miss it).
+// Eigen allocates through malloc directly, so counting operator new would miss it). Not under the
+// sanitizers (TCBENCH_SANITIZED, set by CMake), whose allocators replace malloc themselves.
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -13,7 +14,7 @@
 #include "tcbench/terminal/basis_terminal_cost.hpp"
 #include "tcbench/terminal/greedy_policy.hpp"
 
-#if defined(__GLIBC__)
+#if defined(__GLIBC__) && !defined(TCBENCH_SANITIZED)
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
@@ -113,7 +114,9 @@ TEST(NoAllocation, GreedySolveWithWorkspace) {
   }
 }
 #else
-TEST(NoAllocation, SkippedWithoutGlibc) { GTEST_SKIP() << "malloc interposition needs glibc"; }
+TEST(NoAllocation, SkippedWithoutGlibcOrUnderSanitizers) {
+  GTEST_SKIP() << "malloc interposition needs glibc and no sanitizer allocator";
+}
 #endif
 
 }  // namespace
