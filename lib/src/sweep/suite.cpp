@@ -17,7 +17,9 @@
 #include <utility>
 
 #include "sweep/canonical.hpp"
+#include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/one_line.hpp"
+#include "tcbench/spelling.hpp"
 #include "tcbench/sweep/scenario.hpp"
 
 namespace tcbench {
@@ -127,44 +129,10 @@ std::string type_name(const toml::node& n) {
   return "nothing";
 }
 
-// Optimal-string-alignment distance: Levenshtein plus adjacent transpositions ("stpes" -> "steps" is 1).
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1, 0));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    }
-  }
-  return d[n][m];
-}
-
-// The closest candidate when it is close enough to be a plausible typo.
-std::optional<std::string> closest(std::string_view word, const Names& candidates) {
-  if (word.size() < 3) return std::nullopt;  // one or two letters: any suggestion would be a guess
-  const std::size_t limit = std::max<std::size_t>(1, std::min<std::size_t>(3, word.size() / 3));
-  std::optional<std::string> best;
-  std::size_t best_distance = limit + 1;
-  for (const auto& c : candidates) {
-    const std::size_t dist = edit_distance(word, c);
-    if (dist < best_distance) {
-      best_distance = dist;
-      best = c;
-    }
-  }
-  return best;
-}
-
 // " (did you mean 'x'?)" or " (valid: a, b, c)".
 std::string hint(std::string_view word, const Names& candidates, std::string_view valid_word = "valid") {
   if (candidates.empty()) return "";
-  if (auto best = closest(word, candidates)) return fmt::format(" (did you mean '{}'?)", *best);
+  if (auto best = closest_name(word, candidates)) return fmt::format(" (did you mean '{}'?)", *best);
   return fmt::format(" ({}: {})", valid_word, fmt::join(candidates, ", "));
 }
 
@@ -353,7 +321,7 @@ class Parser {
     std::string s = expect_string(n, path);
     if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
       fail(at(n), fmt::format("'{}' must be one of {}, got '{}'{}", path, fmt::join(choices, ", "), s,
-                              closest(s, choices) ? hint(s, choices) : std::string()));
+                              closest_name(s, choices) ? hint(s, choices) : std::string()));
     }
     return s;
   }
@@ -495,6 +463,9 @@ class Parser {
         } else {
           fail(at(value),
                fmt::format("'{}' must be a string, number or boolean, got {}", vpath, type_name(value)));
+        }
+        if (auto problem = ipopt_option_problem(k, s.ipopt_options[k])) {
+          fail(at(value), fmt::format("solver profile '{}': {}", name, *problem));
         }
       }
     }

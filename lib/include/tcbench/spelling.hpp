@@ -1,0 +1,22 @@
+#pragma once
+/// \file spelling.hpp
+/// "Did you mean ...?" for misspelt names: suite keys, choices, Ipopt option names.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tcbench {
+
+/// Optimal-string-alignment distance: Levenshtein plus adjacent transpositions ("stpes" -> "steps" is 1).
+[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
+
+/// The candidate closest to `word` when it is close enough to be a plausible typo (at most a third of
+/// the word's letters, and at most 3, differ); none for words of one or two letters, where any
+/// suggestion would be a guess.
+[[nodiscard]] std::optional<std::string> closest_name(std::string_view word,
+                                                      const std::vector<std::string>& candidates);
+
+}  // namespace tcbench
