@@ -2,6 +2,7 @@
 // (P the DARE solution), the MPC law is the LQR law u0 = Kx and the optimal value is x0'Px0 for every N.
 #include <gtest/gtest.h>
 
+#include "tcbench/error.hpp"
 #include "tcbench/lqr.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/ocp/mumps_lock.hpp"
@@ -111,6 +112,36 @@ TEST(SolverSettings, ValidateNamesTheBadField) {
   s = SolverSettings{};
   s.mu_strategy = "bogus";
   EXPECT_NE(s.validate()->find("mu_strategy"), std::string::npos);
+}
+
+// Further Ipopt options are checked against Ipopt's registry before any solve and then applied by
+// their registered type (an integer written for a number option is a number).
+TEST(SolverSettings, IpoptOptionsAreCheckedAndApplied) {
+  EXPECT_EQ(ipopt_option_problem("tol", "1"), std::nullopt);
+  EXPECT_EQ(ipopt_option_problem("max_iter", "3"), std::nullopt);
+  EXPECT_EQ(ipopt_option_problem("linear_solver", "mumps"), std::nullopt);
+  EXPECT_EQ(ipopt_option_problem("max_itr", "3"),
+            "unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)");
+  EXPECT_EQ(ipopt_option_problem("max_iter", "3.5"), "Ipopt option 'max_iter' takes an integer, got '3.5'");
+  EXPECT_EQ(ipopt_option_problem("max_iter", "-2"),
+            "Ipopt option 'max_iter' = -2 is outside its valid range");
+
+  SolverSettings s;
+  s.ipopt_options["max_itr"] = "3";
+  ASSERT_TRUE(s.validate().has_value());
+  EXPECT_EQ(*s.validate(), "ipopt: unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)");
+  EXPECT_THROW(IpoptOcpSolver{s}, Error);
+
+  // Applied last, over the settings' own max_iter: a cold solve of the orbital OCP stops at 1 iteration.
+  s = SolverSettings{};
+  s.ipopt_options["max_iter"] = "1";
+  IpoptOcpSolver solver(s);
+  const Problem p = make_problem("orbital");
+  Vector x0(4);
+  x0 << 0.4, -0.4, 0.0, 0.0;
+  const OcpSolution sol = solver.solve(p, ZeroTerminalCost(), x0, 10);
+  EXPECT_EQ(sol.status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(sol.iterations, 1);
 }
 
 }  // namespace

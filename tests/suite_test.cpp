@@ -551,6 +551,25 @@ TEST(SuiteErrors, OutOfRangeAndNonFiniteValues) {
             "'adaptive'?)");
   EXPECT_EQ(parse_error("[suite]\nname = \"t\"\n[solver.default]\nipopt = { mu_init = nan }\n"),
             "t.toml:4:21: 'solver.default.ipopt.mu_init' must be finite, got nan");
+  // Ipopt options are checked against Ipopt's registry: Ipopt itself would drop them with a warning
+  // on the output tcbench silences.
+  const std::string ipopt = "[suite]\nname = \"t\"\n[solver.default]\nipopt = { ";
+  EXPECT_EQ(parse_error(ipopt + "bound_psh = 0.1 }\n"),
+            "t.toml:4:23: solver profile 'default': unknown Ipopt option 'bound_psh' (did you mean "
+            "'bound_push'?)");
+  EXPECT_EQ(parse_error(ipopt + "frobnicate_the_kkt = 1 }\n"),
+            "t.toml:4:32: solver profile 'default': unknown Ipopt option 'frobnicate_the_kkt' (see Ipopt's "
+            "list of options)");
+  EXPECT_EQ(parse_error(ipopt + "max_iter = 10.0 }\n"),
+            "t.toml:4:22: solver profile 'default': Ipopt option 'max_iter' takes an integer, got '10.0'");
+  EXPECT_EQ(parse_error(ipopt + "bound_push = -1.0 }\n"),
+            "t.toml:4:24: solver profile 'default': Ipopt option 'bound_push' = -1.0 is outside its valid "
+            "range");
+  EXPECT_EQ(parse_error(ipopt + "bound_push = \"far\" }\n"),
+            "t.toml:4:24: solver profile 'default': Ipopt option 'bound_push' takes a number, got 'far'");
+  EXPECT_EQ(parse_error(ipopt + "fixed_variable_treatment = \"drop\" }\n"),
+            "t.toml:4:38: solver profile 'default': Ipopt option 'fixed_variable_treatment' must be one of "
+            "make_parameter, make_constraint, relax_bounds, got 'drop'");
   EXPECT_EQ(parse_error("[suite]\nname = \"t\"\n[solver.\"my profile\"]\ntol = 1e-6\n"),
             "t.toml:3:9: solver profile name 'my profile' must match [A-Za-z0-9_-]+");
 }

@@ -60,11 +60,14 @@ int run_simulate(const SimulateArgs& a) {
   loop.warm_start = !a.no_warm_start;
   if (auto msg = loop.validate()) throw UsageError(*msg);
 
-  const TrainedTerminal trained = strategy->train(problem);
+  // Checked before training, which can take seconds.
   SolverSettings solver_settings;
-  for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt"))
+  for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt")) {
+    if (auto problem_text = ipopt_option_problem(k, v)) throw UsageError("--ipopt: " + *problem_text);
     solver_settings.ipopt_options[k] = v;
+  }
   IpoptOcpSolver solver(solver_settings);
+  const TrainedTerminal trained = strategy->train(problem);
   const ClosedLoopResult r = simulate_closed_loop(problem, *trained.cost, solver, x0, a.horizon, loop);
   IpoptOcpSolver reference_solver;
   ReferenceSettings ref_settings;

@@ -2,16 +2,21 @@
 #include "tcbench/ocp/ipopt_solver.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <IpIpoptApplication.hpp>
+#include <IpRegOptions.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
 #include <charconv>
 #include <cmath>
+#include <functional>
+#include <mutex>
 #include <sstream>
 
 #include "tcbench/error.hpp"
 #include "tcbench/ocp/mumps_lock.hpp"
+#include "tcbench/spelling.hpp"
 #include "tcbench/stopwatch.hpp"
 
 namespace tcbench {
@@ -291,6 +296,73 @@ class OcpTnlp final : public Ipopt::TNLP {
 
 }  // namespace
 
+namespace {
+
+// `text` as a T when the whole of it parses as one.
+template <typename T>
+std::optional<T> parse_whole(const std::string& text) {
+  T v{};
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || p != end) return std::nullopt;
+  return v;
+}
+
+// A numeric option's value: it must parse as a T (`kind` names it) and lie in the option's range.
+template <typename T>
+std::optional<std::string> numeric_value_problem(const std::string& name, const std::string& value,
+                                                 std::string_view kind,
+                                                 const std::function<bool(T)>& in_range) {
+  const auto v = parse_whole<T>(value);
+  if (!v) return fmt::format("Ipopt option '{}' takes {}, got '{}'", name, kind, value);
+  if (!in_range(*v)) return fmt::format("Ipopt option '{}' = {} is outside its valid range", name, value);
+  return std::nullopt;
+}
+
+std::optional<std::string> option_value_problem(const Ipopt::RegisteredOption& option,
+                                                const std::string& name, const std::string& value) {
+  switch (option.Type()) {
+    case Ipopt::OT_Number:
+      return numeric_value_problem<double>(name, value, "a number",
+                                           [&](double d) { return option.IsValidNumberSetting(d); });
+    case Ipopt::OT_Integer:
+      return numeric_value_problem<int>(name, value, "an integer",
+                                        [&](int i) { return option.IsValidIntegerSetting(i); });
+    case Ipopt::OT_String: {
+      if (option.IsValidStringSetting(value)) return std::nullopt;
+      std::vector<std::string> valid;
+      for (const auto& entry : option.GetValidStrings()) valid.push_back(entry.value_);
+      return fmt::format("Ipopt option '{}' must be one of {}, got '{}'", name, fmt::join(valid, ", "),
+                         value);
+    }
+    case Ipopt::OT_Unknown:
+      break;
+  }
+  return fmt::format("Ipopt option '{}' has a type tcbench does not know", name);
+}
+
+}  // namespace
+
+std::optional<std::string> ipopt_option_problem(const std::string& name, const std::string& value) {
+  // A private application only for its registry of options, which its constructor fills. Ipopt's
+  // reference counts are not atomic, so every use of it is under one lock.
+  static std::mutex registry_mutex;
+  const std::lock_guard lock(registry_mutex);
+  static const Ipopt::SmartPtr<Ipopt::IpoptApplication> registry_owner =
+      new Ipopt::IpoptApplication(/*create_console_out=*/false);
+  const Ipopt::SmartPtr<Ipopt::RegisteredOptions> registry = registry_owner->RegOptions();
+  const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = registry->GetOption(name);
+  if (!Ipopt::IsValid(option)) {
+    std::vector<std::string> names;
+    for (const auto& entry : registry->RegisteredOptionsList()) names.push_back(entry.first);
+    if (auto best = closest_name(name, names)) {
+      return fmt::format("unknown Ipopt option '{}' (did you mean '{}'?)", name, *best);
+    }
+    return fmt::format("unknown Ipopt option '{}' (see Ipopt's list of options)", name);
+  }
+  return option_value_problem(*option, name, value);
+}
+
 std::optional<std::string> SolverSettings::validate() const {
   if (!(tol > 0.0) || !std::isfinite(tol)) return fmt::format("tol must be positive, got {}", tol);
   if (!(acceptable_tol >= tol) || !std::isfinite(acceptable_tol)) {
@@ -309,6 +381,9 @@ std::optional<std::string> SolverSettings::validate() const {
     return fmt::format("min_refinement_steps must be >= 0, got {}", min_refinement_steps);
   if (!(warm_start_bound_push > 0.0)) {
     return fmt::format("warm_start_bound_push must be positive, got {}", warm_start_bound_push);
+  }
+  for (const auto& [name, value] : ipopt_options) {
+    if (auto problem = ipopt_option_problem(name, value)) return "ipopt: " + *problem;
   }
   return std::nullopt;
 }
@@ -342,18 +417,20 @@ struct IpoptOcpSolver::Impl {
     for (const auto& [key, value] : settings.ipopt_options) set_typed_option(key, value);
   }
 
+  // By the option's registered type (validate() has checked name and value against the same
+  // registry, so a refusal here would be a tcbench bug, not bad input).
   void set_typed_option(const std::string& key, const std::string& value) {
     auto opt = app->Options();
-    int i = 0;
-    double d = 0.0;
-    const char* end = value.data() + value.size();
-    if (auto [p, ec] = std::from_chars(value.data(), end, i); ec == std::errc() && p == end) {
-      opt->SetIntegerValue(key, i);
-    } else if (auto [q, ec2] = std::from_chars(value.data(), end, d); ec2 == std::errc() && q == end) {
-      opt->SetNumericValue(key, d);
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = app->RegOptions()->GetOption(key);
+    bool accepted = false;
+    if (Ipopt::IsValid(option) && option->Type() == Ipopt::OT_Number) {
+      accepted = opt->SetNumericValue(key, parse_whole<double>(value).value_or(std::nan("")));
+    } else if (Ipopt::IsValid(option) && option->Type() == Ipopt::OT_Integer) {
+      accepted = opt->SetIntegerValue(key, parse_whole<int>(value).value_or(-1));
     } else {
-      opt->SetStringValue(key, value);
+      accepted = opt->SetStringValue(key, value);
     }
+    if (!accepted) throw Error(fmt::format("Ipopt refused option {} = '{}'", key, value));
   }
 };
 

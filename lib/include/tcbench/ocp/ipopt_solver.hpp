@@ -8,10 +8,19 @@
 /// else in Ipopt runs in parallel. Use one IpoptOcpSolver per thread.
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "tcbench/ocp/ocp_solver.hpp"
 
 namespace tcbench {
+
+/// Why Ipopt would not take option `name` = `value` (unknown name, a value of the wrong type, out
+/// of range, or not one of the option's strings), or nothing when it would. Ipopt itself ignores
+/// such options with a message on its own output, which tcbench silences: checking first is what
+/// keeps a misspelt option in a suite from being dropped without a word. Thread-safe.
+[[nodiscard]] std::optional<std::string> ipopt_option_problem(const std::string& name,
+                                                              const std::string& value);
 
 class IpoptOcpSolver final : public OcpSolver {
  public:

@@ -62,9 +62,9 @@ struct SolverSettings {
   /// MUMPS's scaling (Ipopt's mumps_scaling/mumps_permuting_scaling). Off by default: the MPC KKT
   /// systems here are well scaled, and computing the scaling is a sizeable share of each factorisation.
   bool mumps_scaling = false;
-  /// Any further Ipopt option by name (value parsed as integer, then number, else string), applied
-  /// last (after the per-solve warm-start options), e.g. {"min_refinement_steps", "0"}. Unknown names surface
-  /// as SolveStatus::kInvalidOption.
+  /// Any further Ipopt option by name, its value as text, applied last (after the per-solve
+  /// warm-start options), e.g. {"min_refinement_steps", "0"}. validate() checks each name and value
+  /// against Ipopt's registry of options (ipopt_option_problem), so a misspelt one is an error.
   std::map<std::string, std::string> ipopt_options;
 
   [[nodiscard]] std::optional<std::string> validate() const;
