@@ -229,6 +229,70 @@ TEST_F(BadInput, BadFlags) {
   EXPECT_FALSE(fs::exists(root_ / "out"));
 }
 
+// The other verbs: each flag is checked before any work (training, solving) starts.
+TEST_F(BadInput, EveryVerbRefusesBadFlags) {
+  const std::string sim = "simulate --system orbital --terminal lqr --horizon 10 --steps 2 ";
+  const std::string x0 = "--x0=0.4,-0.4,0,0";
+  const std::string ka = "horizon --method ka --C 3 --rho 0.9 --eps 0.5 --vbar 50 ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"simulate --system orbital --terminal lqr --horizon 0 " + x0, "--horizon must be >= 1, got 0"},
+      {sim + "--x0=0.4,-0.4,0", "--x0 has 3 entries, system 'orbital' has 4 states"},
+      {sim + "--x0=0.9,-0.4,0,0",
+       "--x0 [0.9,-0.4,0,0] is outside the state box X = [-0.5,-0.5,-0.5,-0.5] x [0.5,0.5,0.5,0.5]"},
+      {sim + "--x0=nan,-0.4,0,0", "--x0: entries must be finite, got 'nan'"},
+      {sim + "--x0=0.4,,0,0",
+       "--x0: '' is not a number (expected comma-separated numbers, e.g. 0.4,-0.4,0,0)"},
+      {"simulate --system orbital --terminal lqr --horizon 10", "--x0 is required"},
+      {"simulate --system orbitl --terminal lqr --horizon 10 " + x0,
+       "unknown system 'orbitl' (valid: orbital, chen-allgower, nevistic-primbs, quadruple-tank, "
+       "linear-scalar, double-integrator, linear-orbital)"},
+      {"simulate --system orbital --terminal lqr --horizon 10 --steps 0 " + x0,
+       "--steps must be >= 1, got 0"},
+      {sim + "--reference-horizon 0 " + x0, "--reference-horizon must be >= 1, got 0"},
+      {sim + "--convergence-tol -1 " + x0, "convergence tolerance must be positive and finite, got -1"},
+      {sim + "--param q=0 " + x0, "system 'orbital': parameter 'q' must be positive, got 0"},
+      {sim + "--param zz=1 " + x0, "system 'orbital' has no parameter 'zz' (valid: dt, x_max, u_max, q, r)"},
+      {sim + "--param q " + x0, "--param: expected key=value, got 'q'"},
+      {sim + "--ipopt max_itr=3 " + x0, "--ipopt: unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)"},
+      {sim + "--ipopt max_iter=0.5 " + x0, "--ipopt: Ipopt option 'max_iter' takes an integer, got '0.5'"},
+      {"simulate --system orbital --terminal avi --horizon 10 --set nope=1 " + x0,
+       "strategy 'avi' has no option 'nope' (valid: degrees, scale_features, omega, train_samples, "
+       "eval_samples, sphere_samples, seed, tolerance, max_iterations, rollout_steps, epsilon_directions, "
+       "vbar, newton_max_iterations, newton_tol)"},
+      {"train --system orbital --terminal avi --set train_samples=-1",
+       "strategy 'avi': option 'train_samples' must be >= 1, got -1"},
+      {"train --system orbital --terminal avi --set omega=abc",
+       "strategy 'avi': option 'omega' must be a finite number, got 'abc'"},
+      {"train --system orbital --terminal lqrr",
+       "unknown terminal strategy 'lqrr' (valid: none, lqr, lqr-tail, adp-pi, avi)"},
+      {"train --system orbital", "--terminal is required"},
+      {"train --system orbital --terminal lqr --param dt=inf",
+       "--param dt: entries must be finite, got 'inf'"},
+      {"horizon --method seed", "--method: seed not in {ka,avi,grune}"},
+      {"horizon --method ka", "--C is required for --method ka"},
+      {ka + "--tail -1", "--tail must be >= 0, got -1"},
+      {"horizon --method ka --C 0.5 --rho 0.9 --eps 0.5 --vbar 50 --tail 0", "--C must be >= 1, got 0.5"},
+      {"horizon --method ka --C 3 --rho 1.5 --eps 0.5 --vbar 50 --tail 0",
+       "--rho must be in (0, 1), got 1.5"},
+      {"horizon --method ka --C 3 --rho 0.9 --eps nan --vbar 50 --tail 0", "--eps must be > 0, got nan"},
+      {"horizon --method avi --c 1.2 --gamma 2 --eps 0.1 --vbar 50",
+       "--c must be in [0, 1) (c = c_e + c_delta), got 1.2"},
+      {"horizon --method avi --c 0.1 --gamma 0.5 --eps 0.1 --vbar 50", "--gamma must be > 1, got 0.5"},
+      {"list --frob", "The following argument was not expected: --frob"},
+      {"merge", "inputs is required"},
+      {"compare nosuch.json other.json", "nosuch.json: cannot read file"},
+      {"compare /dev/null /dev/null", "/dev/null:1: empty file: no header row"},
+      {"frobnicate",
+       "unknown command 'frobnicate' (commands: list, simulate, horizon, train, run, merge, "
+       "compare)"},
+      {"simulat --system orbital", "unknown command 'simulat' (did you mean 'simulate'?)"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    expect_refused(tcbench(args), "tcbench: " + message);
+  }
+}
+
 TEST_F(BadInput, TheGridLimitIsLiftedOnlyByForce) {
   write("two.toml", replaced("steps = 20", "steps = 20\nmax_scenarios = 1",
                              replaced("[[0.4, -0.4, 0, 0]]", "[[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]")));

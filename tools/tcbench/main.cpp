@@ -2,12 +2,36 @@
 // dispatches and turns errors into exit codes (0 ok, 1 failure, 2 usage or input error); every error
 // is printed as one line.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/one_line.hpp"
+#include "tcbench/spelling.hpp"
+
+namespace {
+
+// CLI11's message, except for a first word that is no verb, where CLI11 would only say that a
+// subcommand is required.
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv,
+                                const std::vector<std::pair<std::string, tcbench::cli::Runner>>& verbs) {
+  std::vector<std::string> names;
+  for (const auto& verb : verbs) names.push_back(verb.first);
+  if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    const std::string word = tcbench::one_line(argv[1]);
+    if (auto best = tcbench::closest_name(word, names)) {
+      return fmt::format("unknown command '{}' (did you mean '{}'?)", word, *best);
+    }
+    return fmt::format("unknown command '{}' (commands: {})", word, fmt::join(names, ", "));
+  }
+  return tcbench::one_line(e.what());
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
@@ -30,7 +54,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    std::fprintf(stderr, "tcbench: %s\n", parse_error_message(e, argc, argv, verbs).c_str());
     return kExitUsage;
   }
   try {
