@@ -15,6 +15,7 @@
 #include "tcbench/terminal/greedy_policy.hpp"
 
 #if defined(__GLIBC__) && !defined(TCBENCH_SANITIZED)
+#define TCBENCH_COUNT_MALLOC 1
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
@@ -49,7 +50,7 @@ void free(void* p) noexcept { __libc_free(p); }
 namespace tcbench {
 namespace {
 
-#if defined(__GLIBC__)
+#ifdef TCBENCH_COUNT_MALLOC
 template <class F>
 long allocations_in(F&& f) {
   g_allocations = 0;
