@@ -162,15 +162,21 @@ label = "avi-underdetermined"
 options = { train_samples = 5 }
 
 [[terminal]]
+name = "adp-pi"
+label = "pi-one-iteration"
+options = { max_iterations = 1, eval_samples = 50, epsilon_directions = 50, sphere_samples = 20 }
+
+[[terminal]]
 name = "lqr"
 
 [horizons]
 list = [5]
 )");
-  ASSERT_EQ(rows.size(), 3u);
-  // Value iteration stopped by max_iterations: the loops run with the cost it reached, and the
+  ASSERT_EQ(rows.size(), 4u);
+  // Value (or policy) iteration stopped by max_iterations: the loops run with the cost it reached, and the
   // certificate says the tolerance was not reached.
   EXPECT_EQ((rows[{"avi-one-iteration", "default", "0"}]["status"]), "not_converged");
+  EXPECT_EQ((rows[{"pi-one-iteration", "default", "0"}]["status"]), "not_converged");
   // Training that throws: an error row naming the cause, for every scenario of that terminal.
   auto& failed = rows[{"avi-underdetermined", "default", "0"}];
   EXPECT_EQ(failed["status"], "error");
@@ -187,6 +193,8 @@ list = [5]
   for (const auto& row : certs.rows) by_terminal[row[c_term]] = {row[c_ok], row[c_err]};
   EXPECT_EQ(by_terminal["avi-one-iteration"].first, "false");
   EXPECT_EQ(by_terminal["avi-one-iteration"].second, "");
+  EXPECT_EQ(by_terminal["pi-one-iteration"].first, "false");
+  EXPECT_EQ(by_terminal["pi-one-iteration"].second, "");
   EXPECT_EQ(by_terminal["avi-underdetermined"].first, "false");
   EXPECT_NE(by_terminal["avi-underdetermined"].second.find("train_samples"), std::string::npos);
   EXPECT_EQ(by_terminal["lqr"].first, "true");
