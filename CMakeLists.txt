@@ -22,6 +22,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
+# Under TSan every library that synchronises threads must be instrumented, or its hand-offs look
+# like races: the tsan preset finds the oneTBB that tools/build-tbb-tsan.sh builds.
+if(TCBENCH_SANITIZE MATCHES "thread" AND NOT TBB_DIR MATCHES "/tbb-tsan/install/")
+  message(FATAL_ERROR "TCBENCH_SANITIZE=thread needs an instrumented oneTBB, found ${TBB_DIR}: run "
+                      "tools/build-tbb-tsan.sh, then configure with the tsan preset (from scratch: "
+                      "rm -rf build/tsan)")
+endif()
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
