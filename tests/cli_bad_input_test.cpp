@@ -293,6 +293,20 @@ TEST_F(BadInput, EveryVerbRefusesBadFlags) {
   }
 }
 
+// Not an error, but not silent either: a study that is parsed but not implemented says so.
+TEST_F(BadInput, AnUnimplementedStudyIsSaidOutLoud) {
+  write("mh.toml", kGood + "\n[studies]\nmin_horizon = { n_min = 1, n_max = 60 }\n");
+  const auto r = tcbench("run mh.toml --out out -q");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out,
+            "tcbench: note: mh.toml:16:15: studies.min_horizon is not implemented yet (no search runs); "
+            "horizons.csv's empirical minimum is over the horizons the suite lists\n");
+  write("off.toml", kGood + "\n[studies]\nmin_horizon = false\n");
+  const auto off = tcbench("run off.toml --out out-off -q");
+  EXPECT_EQ(off.exit_code, 0) << off.out;
+  EXPECT_EQ(off.out, "");
+}
+
 TEST_F(BadInput, TheGridLimitIsLiftedOnlyByForce) {
   write("two.toml", replaced("steps = 20", "steps = 20\nmax_scenarios = 1",
                              replaced("[[0.4, -0.4, 0, 0]]", "[[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]")));

@@ -111,6 +111,14 @@ int run_suite(const RunArgs& a) {
   // Parse and validate everything before creating anything.
   const SuiteSpec spec = parse_suite_file(a.suite);
   const std::vector<Scenario> scenarios = expand(spec, a.force);
+  if (spec.studies.min_horizon.enabled) {
+    // Accepted so that suites written for the planned search stay valid, but said out loud: nothing
+    // searches yet, and a reader of horizons.csv must know what its minimum is taken over.
+    fmt::print(stderr,
+               "tcbench: note: {}:{}:{}: studies.min_horizon is not implemented yet (no search runs); "
+               "horizons.csv's empirical minimum is over the horizons the suite lists\n",
+               a.suite, spec.studies.min_horizon.location.line, spec.studies.min_horizon.location.column);
+  }
   std::ifstream in(a.suite, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();

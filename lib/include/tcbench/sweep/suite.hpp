@@ -132,7 +132,8 @@ struct SolverProfile {
   SourceLocation location;
 };
 
-/// studies.min_horizon: the empirical minimal stabilising horizon, searched over [n_min, n_max].
+/// studies.min_horizon: reserved for a search of the empirical minimal stabilising horizon over
+/// [n_min, n_max]. Parsed and validated only: nothing searches yet (tcbench run says so).
 struct MinHorizonStudy {
   bool enabled = false;
   int n_min = 1;
