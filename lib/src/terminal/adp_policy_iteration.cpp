@@ -47,70 +47,32 @@ struct Admissibility {
 }  // namespace
 
 void AdpPolicyIteration::Options::validate() const {
-  require(!degrees.empty(), "degrees", "must list at least one degree");
-  for (std::size_t i = 0; i < degrees.size(); ++i) {
-    require(degrees[i] >= 1 && degrees[i] <= 10, "degrees",
-            fmt::format("must lie in [1, 10], got {}", degrees[i]));
-    require(i == 0 || degrees[i] > degrees[i - 1], "degrees", "must be strictly increasing");
-  }
-  require(omega > 0.0 && std::isfinite(omega), "omega", fmt::format("must be positive, got {}", omega));
-  require(train_samples >= 1, "train_samples", fmt::format("must be >= 1, got {}", train_samples));
-  require(eval_samples >= 1, "eval_samples", fmt::format("must be >= 1, got {}", eval_samples));
-  require(sphere_samples >= 0, "sphere_samples", fmt::format("must be >= 0, got {}", sphere_samples));
+  validate_shared(kName);
   require(tolerance > 0.0 && std::isfinite(tolerance), "tolerance",
           fmt::format("must be positive, got {}", tolerance));
   require(max_iterations >= 1, "max_iterations", fmt::format("must be >= 1, got {}", max_iterations));
   require(admissibility_steps >= 1, "admissibility_steps",
           fmt::format("must be >= 1, got {}", admissibility_steps));
-  require(rollout_steps >= 0, "rollout_steps", fmt::format("must be >= 0, got {}", rollout_steps));
-  require(epsilon_directions >= 0, "epsilon_directions",
-          fmt::format("must be >= 0, got {}", epsilon_directions));
-  require(!vbar || (*vbar >= 0.0 && std::isfinite(*vbar)), "vbar", "must be 'auto' or a finite number >= 0");
   require(!initial_gain || initial_gain->allFinite(), "initial_gain", "must be finite");
-  require(greedy.max_iterations >= 1, "newton_max_iterations",
-          fmt::format("must be >= 1, got {}", greedy.max_iterations));
-  require(greedy.step_tol > 0.0 && std::isfinite(greedy.step_tol), "newton_tol",
-          fmt::format("must be positive, got {}", greedy.step_tol));
 }
 
 const std::vector<OptionInfo>& AdpPolicyIteration::option_infos() {
-  static const std::vector<OptionInfo> infos = {
-      {"degrees", "2,3", "exact monomial degrees of the basis (theory §1.1)"},
-      {"scale_features", "1", "1: scale feature k by omega^-degree for conditioning, 0: plain monomials"},
-      {"omega", "0.12", "training domain Omega = [-omega, omega]^n (theory §1)"},
-      {"train_samples", "80", "i.i.d. uniform training samples on Omega (Bellman-residual fit)"},
-      {"eval_samples", "1000", "i.i.d. uniform evaluation samples on Omega (c_pi, stop test, checks, gamma)"},
-      {"sphere_samples", "50", "extra evaluation points on each sphere ||x|| = 1e-3 and 1e-2"},
-      {"seed", "1", "seed of the std::mt19937_64 sample generator"},
-      {"tolerance", "1e-3", "stop when max_E |V^i - V^(i-1)| / l(x,0) <= tolerance (theory §3 step 3)"},
-      {"max_iterations", "50", "policy-iteration limit"},
-      {"admissibility_steps", "3000", "simulation length of the initial-law admissibility check"},
-      {"rollout_steps", "100", "length T of the greedy rollouts behind gamma (theory §5.3)"},
-      {"epsilon_directions", "1000", "probe directions of the eps_D bisection (theory §5.3)"},
-      {"vbar", "auto", "vbar of theory §5.1; auto = max over X of l(x,0) (theory §9 item 1)"},
-      {"newton_max_iterations", "50", "Newton iterations of the greedy policy improvement"},
-      {"newton_tol", "1e-12", "Newton stops at ||du|| <= newton_tol (1 + ||u||)"},
-  };
+  static const std::vector<OptionInfo> infos = learned_option_infos(
+      {.train_samples = "i.i.d. uniform training samples on Omega (Bellman-residual fit)",
+       .eval_samples = "i.i.d. uniform evaluation samples on Omega (c_pi, stop test, checks, gamma)",
+       .newton_max = "Newton iterations of the greedy policy improvement"},
+      {{"tolerance", "1e-3", "stop when max_E |V^i - V^(i-1)| / l(x,0) <= tolerance (theory §3 step 3)"},
+       {"max_iterations", "50", "policy-iteration limit"},
+       {"admissibility_steps", "3000", "simulation length of the initial-law admissibility check"}});
   return infos;
 }
 
 AdpPolicyIteration::Options AdpPolicyIteration::from(const OptionReader& r) {
   Options o;
-  o.degrees = detail::parse_degrees(kName, r.text("degrees"));
-  o.scale_features = detail::parse_flag(kName, r, "scale_features");
-  o.omega = r.number("omega");
-  o.train_samples = r.integer("train_samples");
-  o.eval_samples = r.integer("eval_samples");
-  o.sphere_samples = r.integer("sphere_samples");
-  o.seed = detail::parse_seed(kName, r, "seed");
+  o.read_shared(kName, r);
   o.tolerance = r.number("tolerance");
   o.max_iterations = r.integer("max_iterations");
   o.admissibility_steps = r.integer("admissibility_steps");
-  o.rollout_steps = r.integer("rollout_steps");
-  o.epsilon_directions = r.integer("epsilon_directions");
-  o.vbar = detail::parse_vbar(r, "vbar");
-  o.greedy.max_iterations = r.integer("newton_max_iterations");
-  o.greedy.step_tol = r.number("newton_tol");
   o.validate();
   return o;
 }
@@ -124,15 +86,9 @@ PiRun AdpPolicyIteration::run(const Problem& problem) const {
   const Options& o = options_;
   const int nx = problem.nx(), nu = problem.nu();
   PiRun out;
-  out.basis = std::make_shared<MonomialBasis>(nx, o.degrees, o.scale_features ? o.omega : 1.0);
+  out.basis = o.make_basis(kName, nx);
   const MonomialBasis& basis = *out.basis;
   const int nb = basis.size();
-  if (o.train_samples < nb) {
-    throw Error(
-        fmt::format("strategy 'adp-pi': option 'train_samples' ({}) must be >= the number of basis "
-                    "functions ({}) for a well-posed fit",
-                    o.train_samples, nb));
-  }
   if (o.initial_gain) {
     if (o.initial_gain->rows() != nu || o.initial_gain->cols() != nx) {
       throw Error(fmt::format("strategy 'adp-pi': option 'initial_gain' must be {}x{}, got {}x{}", nu, nx,
@@ -144,12 +100,8 @@ PiRun AdpPolicyIteration::run(const Problem& problem) const {
   }
   const Matrix& K = out.initial_gain;
 
-  UniformSampler sampler(o.seed);
+  o.draw_samples(nx, out.train, out.eval);
   const Box omega = Box::uniform(nx, -o.omega, o.omega);
-  out.train = sampler.box(omega, o.train_samples);
-  out.eval = sampler.box(omega, o.eval_samples);
-  for (const double radius : {1e-3, 1e-2})
-    out.eval = detail::hcat(out.eval, sampler.sphere(nx, radius, o.sphere_samples));
 
   // Admissibility of h^0 by simulation from every sample of S and E (theory §3 "Needs").
   {

@@ -38,6 +38,7 @@
 
 #include "tcbench/basis.hpp"
 #include "tcbench/terminal/greedy_policy.hpp"
+#include "tcbench/terminal/learned_terminal_options.hpp"
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -66,24 +67,15 @@ struct PiRun {
 
 class AdpPolicyIteration final : public Strategy {
  public:
-  struct Options {
-    std::vector<int> degrees{2, 3};
-    bool scale_features = true;
-    double omega = 0.12;
-    int train_samples = 80;
-    int eval_samples = 1000;
-    int sphere_samples = 50;
-    std::uint64_t seed = 1;
+  /// The shared basis, sample, probe and Newton options (learned_terminal_options.hpp), and the
+  /// policy iteration's own.
+  struct Options : LearnedTerminalOptions {
     double tolerance = 1e-3;  ///< stop when max_E |V^i - V^{i-1}| / l(x,0) <= tolerance
     int max_iterations = 50;
     int admissibility_steps = 3000;
-    int rollout_steps = 100;
-    int epsilon_directions = 1000;
-    std::optional<double> vbar;
     /// h^0(x) = initial_gain x (nu x nx); nullopt: the LQR gain of the linearisation at the origin.
     /// Programmatic only (not a key=value option).
     std::optional<Matrix> initial_gain;
-    GreedySettings greedy;
     /// Throws tcbench::Error naming the first invalid field.
     void validate() const;
   };

@@ -34,6 +34,7 @@
 
 #include "tcbench/basis.hpp"
 #include "tcbench/terminal/greedy_policy.hpp"
+#include "tcbench/terminal/learned_terminal_options.hpp"
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -65,20 +66,11 @@ struct AviRun {
 
 class ApproximateValueIteration final : public Strategy {
  public:
-  struct Options {
-    std::vector<int> degrees{2, 3};  ///< exact monomial degrees of the basis
-    bool scale_features = true;      ///< scale features by omega^-degree
-    double omega = 0.12;             ///< Omega = [-omega, omega]^nx
-    int train_samples = 80;
-    int eval_samples = 1000;
-    int sphere_samples = 50;  ///< per sphere radius (1e-3 and 1e-2), added to E
-    std::uint64_t seed = 1;
+  /// The shared basis, sample, probe and Newton options (learned_terminal_options.hpp), and the
+  /// value iteration's stopping rule.
+  struct Options : LearnedTerminalOptions {
     double tolerance = 0.01;  ///< stop when c_delta(i) <= tolerance
     int max_iterations = 1000;
-    int rollout_steps = 100;        ///< gamma rollout length (theory §5.3)
-    int epsilon_directions = 1000;  ///< probe directions of the eps_D bisection (theory §5.3)
-    std::optional<double> vbar;     ///< nullopt: max over X of l(x, 0)
-    GreedySettings greedy;
     /// Throws tcbench::Error naming the first invalid field.
     void validate() const;
   };
