@@ -7,8 +7,8 @@
 # version (same code, same patches), instrumented, those reports disappear without suppressing
 # anything of TBB's; what TSan still reports is a real race.
 #
-# Fetches the source with apt-get source into a private package list (the machine's apt
-# configuration is not changed). Idempotent: does nothing when the instrumented library of the
+# Fetches the source with apt-get source from the machine's own package sources, read into a
+# private package list (the machine's apt configuration is not changed). Idempotent: does nothing when the instrumented library of the
 # installed version is already there. About 1.5 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,15 +22,20 @@ if [[ -f $stamp && $(cat "$stamp") == "$version" ]]; then
 fi
 
 rm -rf "$root"
-mkdir -p "$root/apt/lists/partial" "$root/src"
-# The deb-src lines of the machine's Debian release (bookworm on Debian 12).
-codename=$(. /etc/os-release && echo "$VERSION_CODENAME")
-cat > "$root/apt/sources.list" << EOF
-deb-src http://deb.debian.org/debian $codename main
-deb-src http://deb.debian.org/debian $codename-updates main
-deb-src http://deb.debian.org/debian-security $codename-security main
-EOF
-apt_options=(-o "Dir::Etc::SourceList=$root/apt/sources.list" -o "Dir::Etc::SourceParts=/dev/null"
+mkdir -p "$root/apt/lists/partial" "$root/apt/sources.list.d" "$root/src"
+# The machine's own package sources (whatever mirror or proxy it uses), as source repositories:
+# "deb" becomes "deb-src" in sources.list lines and in the Types of deb822 .sources files.
+touch "$root/apt/sources.list"
+if [[ -f /etc/apt/sources.list ]]; then
+  sed -n 's/^[[:space:]]*deb[[:space:]]/deb-src /p' /etc/apt/sources.list > "$root/apt/sources.list"
+fi
+for f in /etc/apt/sources.list.d/*.sources; do
+  [[ -f $f ]] && sed 's/^Types:.*/Types: deb-src/' "$f" > "$root/apt/sources.list.d/$(basename "$f")"
+done
+for f in /etc/apt/sources.list.d/*.list; do
+  [[ -f $f ]] && sed -n 's/^[[:space:]]*deb[[:space:]]/deb-src /p' "$f" > "$root/apt/sources.list.d/$(basename "$f")"
+done
+apt_options=(-o "Dir::Etc::SourceList=$root/apt/sources.list" -o "Dir::Etc::SourceParts=$root/apt/sources.list.d"
              -o "Dir::State::Lists=$root/apt/lists" -o "APT::Sandbox::User=root")
 apt-get "${apt_options[@]}" update -qq
 (cd "$root/src" && apt-get "${apt_options[@]}" source -qq "onetbb=$version" > /dev/null)
