@@ -15,6 +15,7 @@
 #include "tcbench/compare/compare_settings.hpp"
 #include "tcbench/compare/results_comparison.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/file_text.hpp"
 #include "tcbench/report/csv.hpp"
 
 namespace tcbench::cli {
@@ -23,11 +24,9 @@ namespace {
 enum class FileKind { kBenchmarkJson, kResultsCsv };
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(fmt::format("{}: cannot read file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  auto text = read_file_text(path);
+  if (!text) throw UsageError(fmt::format("{}: cannot read file", path));
+  return std::move(*text);
 }
 
 // JSON when the first non-blank byte opens an object; a results.csv starts with its header.

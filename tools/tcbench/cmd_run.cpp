@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "tcbench/file_text.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/sweeper.hpp"
 
@@ -119,9 +120,6 @@ int run_suite(const RunArgs& a) {
                "horizons.csv's empirical minimum is over the horizons the suite lists\n",
                a.suite, spec.studies.min_horizon.location.line, spec.studies.min_horizon.location.column);
   }
-  std::ifstream in(a.suite, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
 
   SweepOptions o;
   o.out_dir = a.out.empty() ? "reports/" + spec.name : a.out;
@@ -135,7 +133,7 @@ int run_suite(const RunArgs& a) {
   o.stop = &g_stop;
   o.source_dir = TCBENCH_SOURCE_DIR;
   o.build_type = TCBENCH_BUILD_TYPE;
-  o.suite_text = text.str();
+  o.suite_text = read_file_text(a.suite).value_or(std::string());  // parsed above, so readable
 
   const std::string resume_hint = fmt::format("tcbench run {} --out {} --resume{}", a.suite, o.out_dir,
                                               a.shard.empty() ? "" : " --shard " + a.shard);

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "tcbench/error.hpp"
+#include "tcbench/file_text.hpp"
 
 namespace tcbench {
 namespace {
@@ -113,12 +114,9 @@ BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& s
 }
 
 BenchmarkFile read_benchmark_file(const std::string& path, TimeMetric metric) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot read file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(fmt::format("{}: cannot read file", path));
-  return parse_benchmark_json(text.str(), path, metric);
+  const auto text = read_file_text(path);
+  if (!text) throw Error(fmt::format("{}: cannot read file", path));
+  return parse_benchmark_json(*text, path, metric);
 }
 
 BenchmarkFile merge_benchmark_files(const std::vector<BenchmarkFile>& files, const std::string& name) {

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "tcbench/error.hpp"
+#include "tcbench/file_text.hpp"
 #include "tcbench/sweep/suite.hpp"
 
 namespace tcbench {
@@ -162,11 +163,9 @@ CompareSettings parse_compare_settings(const std::string& text, const std::strin
 }
 
 CompareSettings read_compare_settings(const std::string& path, CompareSettings base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SuiteError(SourceLocation{path, 1, 1}, "cannot read file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_compare_settings(text.str(), path, std::move(base));
+  const auto text = read_file_text(path);
+  if (!text) throw SuiteError(SourceLocation{path, 1, 1}, "cannot read file");
+  return parse_compare_settings(*text, path, std::move(base));
 }
 
 }  // namespace tcbench

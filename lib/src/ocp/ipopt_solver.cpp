@@ -10,7 +10,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <functional>
 #include <mutex>
 #include <sstream>
 
@@ -309,10 +308,9 @@ std::optional<T> parse_whole(const std::string& text) {
 }
 
 // A numeric option's value: it must parse as a T (`kind` names it) and lie in the option's range.
-template <typename T>
+template <typename T, typename InRange>
 std::optional<std::string> numeric_value_problem(const std::string& name, const std::string& value,
-                                                 std::string_view kind,
-                                                 const std::function<bool(T)>& in_range) {
+                                                 std::string_view kind, const InRange& in_range) {
   const auto v = parse_whole<T>(value);
   if (!v) return fmt::format("Ipopt option '{}' takes {}, got '{}'", name, kind, value);
   if (!in_range(*v)) return fmt::format("Ipopt option '{}' = {} is outside its valid range", name, value);

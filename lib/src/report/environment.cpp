@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "tcbench/error.hpp"
+#include "tcbench/file_text.hpp"
 
 namespace tcbench {
 namespace {
@@ -60,13 +61,8 @@ std::optional<std::string> command_output(const std::string& command) {
   return out;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// A system file's text, empty when it is missing (the environment then records nothing for it).
+std::string read_text(const std::string& path) { return read_file_text(path).value_or(std::string()); }
 
 // Value of the first "KEY : value" line of a /proc/cpuinfo-like text.
 std::string colon_field(const std::string& text, std::string_view key) {

@@ -21,6 +21,7 @@
 #include <tuple>
 
 #include "tcbench/error.hpp"
+#include "tcbench/file_text.hpp"
 #include "tcbench/horizon.hpp"
 #include "tcbench/linalg.hpp"
 #include "tcbench/report/csv.hpp"
@@ -179,12 +180,15 @@ struct SuiteInfo {
   std::vector<Match> matches;
 };
 
-std::optional<std::string> read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// The strings of an array (other elements skipped); empty when the node is no array.
+std::vector<std::string> strings_of(toml::node_view<const toml::node> node) {
+  std::vector<std::string> out;
+  if (const toml::array* a = node.as_array()) {
+    for (const auto& element : *a) {
+      if (const auto v = element.value<std::string>()) out.push_back(*v);
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> labels_of(const toml::table& root, std::string_view key) {
@@ -205,7 +209,7 @@ std::vector<std::string> labels_of(const toml::table& root, std::string_view key
 
 SuiteInfo read_suite(const fs::path& path) {
   SuiteInfo s;
-  const auto text = read_text(path);
+  const auto text = read_file_text(path);
   if (!text) return s;
   s.present = true;
   s.text = *text;
@@ -225,11 +229,7 @@ SuiteInfo read_suite(const fs::path& path) {
         f.system = (*t)["system"].value_or(std::string());
         f.horizon = static_cast<int>((*t)["horizon"].value_or(std::int64_t{0}));
         f.x0 = static_cast<std::size_t>((*t)["x0_index"].value_or(std::int64_t{0}));
-        if (const toml::array* terms = (*t)["terminals"].as_array()) {
-          for (const auto& term : *terms) {
-            if (const auto v = term.value<std::string>()) f.terminals.push_back(*v);
-          }
-        }
+        f.terminals = strings_of((*t)["terminals"]);
         s.figures.push_back(std::move(f));
       }
     }
@@ -241,11 +241,7 @@ SuiteInfo read_suite(const fs::path& path) {
         m.system = (*t)["system"].value_or(std::string());
         m.terminal = (*t)["terminal"].value_or(std::string());
         m.horizon = static_cast<int>((*t)["horizon"].value_or(std::int64_t{0}));
-        if (const toml::array* terms = (*t)["terminals"].as_array()) {
-          for (const auto& term : *terms) {
-            if (const auto v = term.value<std::string>()) m.terminals.push_back(*v);
-          }
-        }
+        m.terminals = strings_of((*t)["terminals"]);
         s.matches.push_back(std::move(m));
       }
     }
@@ -382,7 +378,7 @@ class ReportWriter {
       for (const char* c : {"system", "terminal", "strategy", "row"})
         (void)quadratic_parts_->require_column(c);
     }
-    notes_text_ = read_text(dir / "notes.md");
+    notes_text_ = read_file_text(dir / "notes.md");
     if (fs::exists(dir / "environment.json")) {
       environment_ = read_environment_file((dir / "environment.json").string());
     } else {

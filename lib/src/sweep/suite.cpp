@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "sweep/canonical.hpp"
+#include "tcbench/file_text.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/one_line.hpp"
 #include "tcbench/spelling.hpp"
@@ -1151,11 +1152,9 @@ class Parser {
       // Relative to the suite file, so that the suite runs from any working directory.
       const std::filesystem::path file =
           std::filesystem::path(source_).parent_path() / std::filesystem::path(spec.report.notes_path);
-      std::ifstream in(file, std::ios::binary);
-      if (!in) fail(at(*n), fmt::format("'report.notes': cannot read '{}'", file.string()));
-      std::ostringstream text;
-      text << in.rdbuf();
-      spec.report.notes_text = text.str();
+      auto text = read_file_text(file);
+      if (!text) fail(at(*n), fmt::format("'report.notes': cannot read '{}'", file.string()));
+      spec.report.notes_text = std::move(*text);
     }
     if (const auto* n = t.get("horizon_match")) {
       const toml::array& a = expect_array_of_tables(*n, "report.horizon_match");
@@ -1207,24 +1206,25 @@ class Parser {
 
   [[nodiscard]] const SystemSpec& expect_system_label(const toml::node& n, const std::string& path,
                                                       const SuiteSpec& spec) const {
-    const std::string label = expect_string(n, path);
-    Names labels;
-    for (const auto& s : spec.systems) {
-      if (s.label == label) return s;
-      labels.push_back(s.label);
-    }
-    fail(at(n), fmt::format("unknown system label '{}'{}", label, hint(label, labels)));
+    return expect_label(n, path, spec.systems, "system");
   }
 
   [[nodiscard]] const TerminalSpec& expect_terminal_label(const toml::node& n, const std::string& path,
                                                           const SuiteSpec& spec) const {
+    return expect_label(n, path, spec.terminals, "terminal");
+  }
+
+  // The entry of `entries` (systems or terminals) whose label the string at `n` names.
+  template <typename Entry>
+  [[nodiscard]] const Entry& expect_label(const toml::node& n, const std::string& path,
+                                          const std::vector<Entry>& entries, std::string_view kind) const {
     const std::string label = expect_string(n, path);
     Names labels;
-    for (const auto& s : spec.terminals) {
-      if (s.label == label) return s;
-      labels.push_back(s.label);
+    for (const auto& e : entries) {
+      if (e.label == label) return e;
+      labels.push_back(e.label);
     }
-    fail(at(n), fmt::format("unknown terminal label '{}'{}", label, hint(label, labels)));
+    fail(at(n), fmt::format("unknown {} label '{}'{}", kind, label, hint(label, labels)));
   }
 
   // A non-empty array of distinct terminal labels of the suite.
