@@ -1,6 +1,7 @@
 #include "tcbench/closed_loop.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -29,119 +30,199 @@ std::string_view to_string(ClosedLoopStatus status) {
   return kNames(status);
 }
 
-ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost& terminal, OcpSolver& solver,
-                                      const VectorView& x0, int horizon, const ClosedLoopSettings& settings) {
-  if (auto msg = settings.validate()) throw Error("closed loop: " + *msg);
-  const System& sys = *problem.system;
-  const int nx = sys.nx(), nu = sys.nu(), K = settings.steps;
-  if (x0.size() != nx)
-    throw Error(
-        fmt::format("closed loop: x0 has {} entries, system '{}' has {} states", x0.size(), sys.name(), nx));
+namespace {
 
-  ClosedLoopResult r;
-  r.x = Matrix::Zero(nx, K + 1);
-  r.u = Matrix::Zero(nu, K);
-  r.stage_costs = Vector::Zero(K);
-  r.steps.reserve(static_cast<std::size_t>(K));
-  r.x.col(0) = x0;
+// One receding-horizon loop in its steps: check the state, solve, pick the input (the plan's or the
+// fallback), apply it; then trim and classify.
+class LoopRun {
+ public:
+  LoopRun(const Problem& problem, const TerminalCost& terminal, OcpSolver& solver, int horizon,
+          const ClosedLoopSettings& settings)
+      : problem_(problem),
+        sys_(*problem.system),
+        terminal_(terminal),
+        solver_(solver),
+        horizon_(horizon),
+        settings_(settings) {}
 
-  std::optional<OcpSolution> plan;  // last usable solution
-  int plan_age = 0;                 // steps since `plan` was computed
-  PrimalDual warm;
-  bool have_warm = false;
-  bool stopped = false, diverged = false, out_of_time = false;
-  const Stopwatch watch;
-  int k = 0;
-  for (; k < K; ++k) {
-    const Vector xk = r.x.col(k);
+  ClosedLoopResult run(const VectorView& x0) {
+    const int K = settings_.steps;
+    r_.x = Matrix::Zero(sys_.nx(), K + 1);
+    r_.u = Matrix::Zero(sys_.nu(), K);
+    r_.stage_costs = Vector::Zero(K);
+    r_.steps.reserve(static_cast<std::size_t>(K));
+    r_.x.col(0) = x0;
+    int k = 0;
+    for (; k < K; ++k) {
+      if (!state_ok(k)) break;
+      Vector uk(sys_.nu());
+      if (!choose_input(k, uk)) break;
+      apply(k, uk);
+    }
+    finish(k);
+    return std::move(r_);
+  }
+
+ private:
+  // Records the state's checks; false when the loop must stop before solving at k.
+  bool state_ok(int k) {
+    const Vector xk = r_.x.col(k);
     if (!xk.allFinite()) {
-      diverged = true;
-      break;
+      diverged_ = true;
+      return false;
     }
     // Checked from the second step on, so that a loop always has its first solve on record.
-    if (k > 0 && watch.wall_s() > settings.time_limit_s) {
-      out_of_time = true;
-      break;
+    if (k > 0 && watch_.wall_s() > settings_.time_limit_s) {
+      out_of_time_ = true;
+      return false;
     }
-    r.max_constraint_violation = std::max(r.max_constraint_violation, sys.state_box().violation(xk));
-    const double norm = xk.norm();
-    if (r.first_converged_step < 0 && norm < settings.convergence_tol) r.first_converged_step = k;
+    note_violation(k, false, sys_.state_box(), xk);
+    if (r_.first_converged_step < 0 && xk.norm() < settings_.convergence_tol) r_.first_converged_step = k;
+    return true;
+  }
 
-    OcpSolution sol = solver.solve(problem, terminal, xk, horizon, have_warm ? &warm : nullptr);
+  // Solves at x(k) and sets u(k): the plan's first input, else the fallback; false when the loop stops.
+  bool choose_input(int k, Vector& uk) {
+    const Vector xk = r_.x.col(k);
+    OcpSolution sol = solver_.solve(problem_, terminal_, xk, horizon_, have_warm_ ? &warm_ : nullptr);
     StepRecord rec{sol.status,     is_usable(sol.status) ? sol.objective : 0.0,
                    sol.iterations, sol.wall_time_s,
                    sol.cpu_time_s, sol.mumps_wait_s,
                    false};
-    Vector uk(nu);
     if (is_usable(sol.status)) {
       uk = sol.u.col(0);
-      if (settings.warm_start) {
-        warm = shift_warm_start(sol, sys);
-        have_warm = true;
+      if (settings_.warm_start) {
+        warm_ = shift_warm_start(sol, sys_);
+        have_warm_ = true;
       }
-      plan = std::move(sol);
-      plan_age = 0;
-    } else {
-      ++r.solver_failures;
-      ++plan_age;
-      // Fallback: the next input of the last usable plan, if it reaches that far.
-      if (settings.on_failure == FailurePolicy::kShiftedPlan && plan && plan_age < plan->horizon) {
-        uk = plan->u.col(plan_age);
-        rec.used_fallback = true;
-        if (settings.warm_start && have_warm) {
-          // Keep warm-starting from the plan (shifted again) rather than from a failed iterate.
-          OcpSolution shifted = *plan;
-          for (int s = 0; s <= plan_age; ++s) {
-            shifted.iterate = shift_warm_start(shifted, sys);
-          }
-          warm = shifted.iterate;
-        }
-      } else {
-        r.steps.push_back(rec);
-        stopped = true;
-        break;
+      plan_ = std::move(sol);
+      plan_age_ = 0;
+      r_.steps.push_back(rec);
+      return true;
+    }
+    ++r_.solver_failures;
+    ++plan_age_;
+    if (!r_.first_failed_solve) r_.first_failed_solve = FailedSolve{k, sol.status};
+    const bool fallback =
+        settings_.on_failure == FailurePolicy::kShiftedPlan && plan_ && plan_age_ < plan_->horizon;
+    rec.used_fallback = fallback;
+    r_.steps.push_back(rec);
+    if (!fallback) {
+      stopped_ = true;
+      return false;
+    }
+    // The next input of the last usable plan; keep warm-starting from it (shifted again) rather than
+    // from a failed iterate.
+    uk = plan_->u.col(plan_age_);
+    if (settings_.warm_start && have_warm_) {
+      OcpSolution shifted = *plan_;
+      for (int s = 0; s <= plan_age_; ++s) shifted.iterate = shift_warm_start(shifted, sys_);
+      warm_ = shifted.iterate;
+    }
+    return true;
+  }
+
+  void apply(int k, const Vector& uk) {
+    r_.u.col(k) = uk;
+    note_violation(k, true, sys_.input_box(), uk);
+    r_.stage_costs(k) = problem_.cost.value(r_.x.col(k), uk);
+    sys_.step(r_.x.col(k), uk, r_.x.col(k + 1));
+  }
+
+  void note_violation(int k, bool input, const Box& box, const Vector& z) {
+    const double v = box.violation(z);
+    r_.max_constraint_violation = std::max(r_.max_constraint_violation, v);
+    if (r_.first_violation || !(v > kConstraintTolerance)) return;
+    int worst = 0;
+    double amount = 0.0;
+    for (int i = 0; i < z.size(); ++i) {
+      const double out = std::max({box.lower(i) - z(i), z(i) - box.upper(i), 0.0});
+      if (out > amount) {
+        amount = out;
+        worst = i;
       }
     }
-    r.steps.push_back(rec);
-    r.u.col(k) = uk;
-    r.max_constraint_violation = std::max(r.max_constraint_violation, sys.input_box().violation(uk));
-    r.stage_costs(k) = problem.cost.value(xk, uk);
-    sys.step(xk, uk, r.x.col(k + 1));
+    r_.first_violation = BoxViolation{k, input, worst, amount};
   }
 
-  // Trim to the steps actually taken.
-  const int taken = k;
-  r.x.conservativeResize(nx, taken + 1);
-  r.u.conservativeResize(nu, taken);
-  r.stage_costs.conservativeResize(taken);
-  r.closed_loop_cost = r.stage_costs.sum();
-  const Vector x_last = r.x.col(taken);
-  if (!x_last.allFinite()) diverged = true;
-  if (!diverged) {
-    r.max_constraint_violation = std::max(r.max_constraint_violation, sys.state_box().violation(x_last));
-    if (r.first_converged_step < 0 && x_last.norm() < settings.convergence_tol)
-      r.first_converged_step = taken;
+  // Trims to the steps actually taken and classifies the loop.
+  void finish(int taken) {
+    const int nx = sys_.nx(), nu = sys_.nu();
+    r_.steps_run = taken;
+    r_.x.conservativeResize(nx, taken + 1);
+    r_.u.conservativeResize(nu, taken);
+    r_.stage_costs.conservativeResize(taken);
+    r_.closed_loop_cost = r_.stage_costs.sum();
+    const Vector x_last = r_.x.col(taken);
+    if (!x_last.allFinite()) diverged_ = true;
+    if (!diverged_) {
+      note_violation(taken, false, sys_.state_box(), x_last);
+      if (r_.first_converged_step < 0 && x_last.norm() < settings_.convergence_tol)
+        r_.first_converged_step = taken;
+    }
+    r_.final_state_norm = diverged_ ? std::numeric_limits<double>::infinity() : x_last.norm();
+    const bool constraints_held = r_.max_constraint_violation <= kConstraintTolerance;
+    r_.converged = !diverged_ && !stopped_ && !out_of_time_ && r_.first_converged_step >= 0 &&
+                   constraints_held && r_.solver_failures == 0;
+    r_.status = classify(constraints_held);
   }
-  r.final_state_norm = diverged ? std::numeric_limits<double>::infinity() : x_last.norm();
 
-  constexpr double kConstraintTol = 1e-6;  // Ipopt's bound_relax_factor lets iterates sit 1e-8 outside
-  const bool constraints_held = r.max_constraint_violation <= kConstraintTol;
-  r.converged = !diverged && !stopped && !out_of_time && r.first_converged_step >= 0 && constraints_held &&
-                r.solver_failures == 0;
-  if (diverged) {
-    r.status = ClosedLoopStatus::kDiverged;
-  } else if (stopped) {
-    r.status = ClosedLoopStatus::kStopped;
-  } else if (out_of_time) {
-    r.status = ClosedLoopStatus::kTimeLimit;
-  } else if (!constraints_held) {
-    r.status = ClosedLoopStatus::kConstraintViolated;
-  } else if (r.solver_failures > 0) {
-    r.status = ClosedLoopStatus::kSolverFailed;
-  } else {
-    r.status = r.first_converged_step >= 0 ? ClosedLoopStatus::kConverged : ClosedLoopStatus::kNotConverged;
+  [[nodiscard]] ClosedLoopStatus classify(bool constraints_held) const {
+    if (diverged_) return ClosedLoopStatus::kDiverged;
+    if (stopped_) return ClosedLoopStatus::kStopped;
+    if (out_of_time_) return ClosedLoopStatus::kTimeLimit;
+    if (!constraints_held) return ClosedLoopStatus::kConstraintViolated;
+    if (r_.solver_failures > 0) return ClosedLoopStatus::kSolverFailed;
+    return r_.first_converged_step >= 0 ? ClosedLoopStatus::kConverged : ClosedLoopStatus::kNotConverged;
   }
-  return r;
+
+  const Problem& problem_;
+  const System& sys_;
+  const TerminalCost& terminal_;
+  OcpSolver& solver_;
+  int horizon_;
+  const ClosedLoopSettings& settings_;
+  ClosedLoopResult r_;
+  std::optional<OcpSolution> plan_;  // last usable solution
+  int plan_age_ = 0;                 // steps since `plan_` was computed
+  PrimalDual warm_;
+  bool have_warm_ = false;
+  bool stopped_ = false, diverged_ = false, out_of_time_ = false;
+  const Stopwatch watch_;
+};
+
+}  // namespace
+
+ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost& terminal, OcpSolver& solver,
+                                      const VectorView& x0, int horizon, const ClosedLoopSettings& settings) {
+  if (auto msg = settings.validate()) throw Error("closed loop: " + *msg);
+  const System& sys = *problem.system;
+  if (x0.size() != sys.nx())
+    throw Error(fmt::format("closed loop: x0 has {} entries, system '{}' has {} states", x0.size(),
+                            sys.name(), sys.nx()));
+  return LoopRun(problem, terminal, solver, horizon, settings).run(x0);
+}
+
+std::string describe_outcome(const ClosedLoopResult& r, const ClosedLoopSettings& settings) {
+  if (r.converged) return {};
+  std::vector<std::string> parts;
+  const bool early = r.steps_run < settings.steps;
+  parts.push_back(
+      early ? fmt::format("{} after {} of {} steps", to_string(r.status), r.steps_run, settings.steps)
+            : fmt::format("{} after {} steps", to_string(r.status), r.steps_run));
+  if (const auto& f = r.first_failed_solve) {
+    parts.push_back(fmt::format("first failed solve at step {} ({}), {} failed in all", f->step,
+                                to_string(f->status), r.solver_failures));
+  }
+  if (const auto& v = r.first_violation) {
+    parts.push_back(fmt::format("{}{} left {} at step {} by {:.3g}", v->input ? "u" : "x", v->component + 1,
+                                v->input ? "U" : "X", v->step, v->amount));
+  }
+  parts.push_back(
+      std::isfinite(r.final_state_norm)
+          ? fmt::format("final ||x|| = {:.3g} (tolerance {:g})", r.final_state_norm, settings.convergence_tol)
+          : std::string("final state not finite"));
+  return fmt::format("{}", fmt::join(parts, "; "));
 }
 
 double quantile(std::vector<double> values, double q) {

@@ -56,6 +56,20 @@ struct StepRecord {
   bool used_fallback = false;
 };
 
+/// Where a box was first left by more than the loop's tolerance.
+struct BoxViolation {
+  int step = -1;        ///< k of x(k) or u(k)
+  bool input = false;   ///< u(k) left U (else x(k) left X)
+  int component = -1;   ///< 0-based index of the worst component at that step
+  double amount = 0.0;  ///< by how much it lay outside
+};
+
+/// The first solve that failed (its status was not usable).
+struct FailedSolve {
+  int step = -1;
+  SolveStatus status = SolveStatus::kInvalidInput;
+};
+
 struct ClosedLoopResult {
   ClosedLoopStatus status = ClosedLoopStatus::kNotConverged;
   Matrix x;            ///< nx x (K+1), states x(0..K)
@@ -69,7 +83,19 @@ struct ClosedLoopResult {
   int solver_failures = 0;
   /// true when ||x|| < tol was reached, every constraint held and no solve failed.
   bool converged = false;
+  /// Steps actually taken (u.cols()): fewer than the settings' steps when the loop stopped early.
+  int steps_run = 0;
+  std::optional<FailedSolve> first_failed_solve;
+  std::optional<BoxViolation> first_violation;
 };
+
+/// Tolerance on the boxes: Ipopt's bound_relax_factor lets iterates sit about 1e-8 outside them.
+inline constexpr double kConstraintTolerance = 1e-6;
+
+/// Why a loop did not converge, in one line: the status with the step it stopped at, the first failed
+/// solve and its status, the first box left (which state or input component, at which step, by how
+/// much) and the final ||x|| against the tolerance. Empty for a converged loop.
+std::string describe_outcome(const ClosedLoopResult& result, const ClosedLoopSettings& settings);
 
 /// Runs the loop. Never throws on numerical trouble; x0 of the wrong size throws tcbench::Error.
 ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost& terminal, OcpSolver& solver,

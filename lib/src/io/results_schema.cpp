@@ -27,7 +27,8 @@ const std::vector<TableColumn<R>>& result_columns_before_x0() {
 
 const std::vector<TableColumn<R>>& result_columns_after_x0() {
   static const std::vector<TableColumn<R>> columns = columns_of(
-      column("steps", &R::steps), column("status", &R::status, true), column("converged", &R::converged),
+      column("steps", &R::steps), column("steps_run", &R::steps_run), column("origin", &R::origin),
+      column("status", &R::status, true), column("converged", &R::converged),
       column("closed_loop_cost", &R::closed_loop_cost), column("v_inf", &R::v_inf),
       column("v_inf_status", &R::v_inf_status), column("cost_ratio", &R::cost_ratio),
       column("first_converged_step", &R::first_converged_step),
@@ -47,10 +48,12 @@ using H = HorizonRecord;
 const std::vector<TableColumn<H>>& horizon_columns() {
   static const std::vector<TableColumn<H>> columns = columns_of(
       column("system", &H::system, true), column("terminal", &H::terminal, true),
-      column("strategy", &H::strategy), column("initial_states", &H::initial_states),
-      column("horizons_tested", &H::horizons_tested), column("theoretical_horizon", &H::theoretical_horizon),
-      column("empirical_min_horizon", &H::empirical_min_horizon),
-      column("raw_min_horizon", &H::raw_min_horizon), column("conservatism", &H::conservatism));
+      column("strategy", &H::strategy), column("solver_profile", &H::solver_profile),
+      column("x0_index", &H::x0_index), column("goal", &H::goal), column("method", &H::method),
+      column("horizons_tested", &H::horizons_tested), column("closed_loops", &H::closed_loops),
+      column("min_horizon", &H::min_horizon), column("bound", &H::bound),
+      column("monotonicity", &H::monotonicity), column("violated_at", &H::violated_at),
+      column("theoretical_horizon", &H::theoretical_horizon), column("conservatism", &H::conservatism));
   return columns;
 }
 
@@ -60,7 +63,8 @@ const std::vector<TableColumn<C>>& certificate_columns_before_constants() {
   static const std::vector<TableColumn<C>> columns =
       columns_of(column("system", &C::system, true), column("terminal", &C::terminal, true),
                  column("strategy", &C::strategy), column("horizon", &C::horizon),
-                 column("horizon_source", &C::horizon_source), column("checks_passed", &C::checks_passed));
+                 column("horizon_source", &C::horizon_source), column("checks_passed", &C::checks_passed),
+                 column("failed_checks", &C::failed_checks));
   return columns;
 }
 

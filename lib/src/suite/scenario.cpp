@@ -77,6 +77,13 @@ std::string training_id(const Scenario& s) {
 
 std::uint64_t scenario_seed(const std::string& id) { return splitmix64(fnv1a64(id)); }
 
+Scenario scenario_at(const Scenario& base, int horizon) {
+  Scenario s = base;
+  s.horizon = horizon;
+  s.id = scenario_id(s);
+  return s;
+}
+
 std::size_t count_scenarios(const SuiteSpec& spec) {
   std::size_t per_profile = 0;
   for (const auto& sys : spec.systems) {

@@ -23,7 +23,7 @@ void parse_min_horizon(const TomlReader& r, const toml::node& node, MinHorizonSt
   if (!node.is_table())
     r.fail(r.at(node), fmt::format("'{}' must be a boolean or a table, got {}", path, type_name(node)));
   const toml::table& t = *node.as_table();
-  r.check_keys(t, path, {"enabled", "n_min", "n_max"});
+  r.check_keys(t, path, {"enabled", "n_min", "n_max", "verify", "cost_ratio_within"});
   mh.enabled = true;
   if (const auto* n = t.get("enabled")) mh.enabled = r.expect_bool(*n, child(path, "enabled"));
   if (const auto* n = t.get("n_min")) mh.n_min = r.expect_int(*n, child(path, "n_min"), 1, kMaxHorizon);
@@ -35,6 +35,10 @@ void parse_min_horizon(const TomlReader& r, const toml::node& node, MinHorizonSt
   } else if (mh.n_max < mh.n_min) {
     r.fail(r.at(*t.get("n_min")),
            fmt::format("'{}.n_min' ({}) must be <= n_max ({}, the default)", path, mh.n_min, mh.n_max));
+  }
+  if (const auto* n = t.get("verify")) mh.verify = r.expect_int(*n, child(path, "verify"), 0, 100);
+  if (const auto* n = t.get("cost_ratio_within")) {
+    mh.cost_ratio_within = r.expect_positive(*n, child(path, "cost_ratio_within"));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 
+#include "sweep/row_order.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -122,24 +123,26 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
   fs::create_directories(fs::path(out) / "trajectories", ec);
   if (ec) throw Error(fmt::format("cannot create output directory {}: {}", out, ec.message()));
 
-  // Order rows as the unsharded run would: the suite's expansion order.
-  std::map<std::string, std::size_t> rank;
+  // Order rows as the unsharded run would (sweep/row_order.hpp); without a suite, by id.
   const fs::path first(inputs.front());
   std::optional<SuiteSpec> suite;
+  std::vector<Scenario> scenarios;
   if (fs::exists(first / "suite.toml")) {
     suite = parse_suite_file((first / "suite.toml").string(), SuiteOrigin::kOutputCopy);
-    const auto scenarios = expand(*suite, /*force=*/true);
-    for (std::size_t i = 0; i < scenarios.size(); ++i) rank.emplace(scenarios[i].id, i);
+    scenarios = expand(*suite, /*force=*/true);
   }
-  const std::size_t id_col = 0;  // scenario_id is the first column of results.csv
-  std::vector<std::vector<std::string>> rows;
-  for (auto& [key, value] : results.rows) rows.push_back(value.first);
-  std::stable_sort(rows.begin(), rows.end(), [&](const auto& a, const auto& b) {
-    const auto ra = rank.find(a[id_col]), rb = rank.find(b[id_col]);
-    const std::size_t ia = ra == rank.end() ? rank.size() : ra->second;
-    const std::size_t ib = rb == rank.end() ? rank.size() : rb->second;
-    return ia != ib ? ia < ib : a[id_col] < b[id_col];
+  const detail::RowOrder order(scenarios, suite && suite->studies.min_horizon.enabled);
+  CsvTable merged{"results.csv", results.header, {}, {}};
+  for (auto& [key, value] : results.rows) merged.rows.push_back(value.first);
+  const std::vector<ResultRecord> records = read_result_records(merged);
+  std::vector<std::size_t> index(records.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  std::stable_sort(index.begin(), index.end(), [&](std::size_t a, std::size_t b) {
+    return std::make_pair(order.rank(records[a]), records[a].scenario_id) <
+           std::make_pair(order.rank(records[b]), records[b].scenario_id);
   });
+  std::vector<std::vector<std::string>> rows;
+  for (const std::size_t i : index) rows.push_back(merged.rows[i]);
   std::string text = csv_line(results.header);
   for (const auto& r : rows) text += csv_line(r);
   write_file_text(fs::path(out) / "results.csv", text);
@@ -166,7 +169,7 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
     if (fs::exists(first / name))
       fs::copy_file(first / name, fs::path(out) / name, fs::copy_options::overwrite_existing);
   }
-  write_horizons_csv(out);
+  write_horizons_csv(out, suite ? &*suite : nullptr, scenarios);
   return {rows.size(), results.duplicates};
 }
 

@@ -2,78 +2,160 @@
 
 #include <filesystem>
 #include <map>
-#include <set>
-#include <utility>
+#include <tuple>
 
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/sweep/searches.hpp"
 
 namespace tcbench {
 namespace {
 
-using Key = std::pair<std::string, std::string>;  // (system, terminal)
+using GroupKey =
+    std::tuple<std::string, std::string, std::string, std::size_t>;  // system, terminal, profile, x0
 
-struct HorizonCell {
-  bool all_converged = true;
-  std::set<std::size_t> x0s;
-};
+std::optional<int> theoretical(const std::vector<CertificateRecord>& certificates, const std::string& system,
+                               const std::string& terminal) {
+  std::optional<int> out;
+  for (const auto& c : certificates) {
+    if (c.system == system && c.terminal == terminal) out = c.horizon;
+  }
+  return out;
+}
 
-struct Pair {
-  std::string strategy;
-  std::set<std::size_t> x0s;
-  std::map<int, HorizonCell> by_horizon;
-};
+void set_theoretical(HorizonRecord& h, const std::vector<CertificateRecord>& certificates) {
+  if (h.goal != "converges") return;
+  h.theoretical_horizon = theoretical(certificates, h.system, h.terminal);
+  if (h.theoretical_horizon && h.min_horizon) {
+    h.conservatism = static_cast<double>(*h.theoretical_horizon) / *h.min_horizon;
+  }
+}
 
-HorizonRecord horizon_record(const Key& key, const Pair& p, std::optional<int> theoretical) {
-  HorizonRecord h{key.first, key.second, p.strategy, p.x0s.size(), {}, theoretical, {}, {}, kMissingNumber};
-  const auto converged = [&](const HorizonCell& c) {
-    return c.all_converged && c.x0s.size() == p.x0s.size();
-  };
-  for (auto it = p.by_horizon.rbegin(); it != p.by_horizon.rend() && converged(it->second); ++it) {
-    h.empirical_min_horizon = it->first;
+// The grid's answer for one initial state: outcomes by tested horizon (ascending).
+void read_off_grid(const std::map<int, bool>& converged, HorizonRecord& h) {
+  for (const auto& [n, ok] : converged) h.horizons_tested.push_back(n);
+  h.closed_loops = static_cast<int>(converged.size());
+  for (auto it = converged.rbegin(); it != converged.rend() && it->second; ++it) h.min_horizon = it->first;
+  if (!h.min_horizon) {
+    h.bound = "above_range";
+    h.monotonicity = to_string(Monotonicity::kNotChecked);
+    return;
   }
-  for (const auto& [n, cell] : p.by_horizon) {
-    h.horizons_tested.push_back(n);
-    if (!h.raw_min_horizon && converged(cell)) h.raw_min_horizon = n;
+  const auto at = converged.find(*h.min_horizon);
+  const bool below_tested = at != converged.begin() && std::prev(at)->first == *h.min_horizon - 1;
+  h.bound = *h.min_horizon == 1 || below_tested ? "exact" : "at_most";
+  // A converging horizon below the found one is a goal that is not monotone in N.
+  h.monotonicity =
+      to_string(std::next(at) == converged.end() ? Monotonicity::kNotChecked : Monotonicity::kVerified);
+  for (auto it = converged.begin(); it != at; ++it) {
+    if (!it->second) continue;
+    h.monotonicity = to_string(Monotonicity::kViolated);
+    for (auto f = std::next(it); f != at; ++f) {
+      if (!f->second) h.violated_at = f->first;  // the largest failing horizon below the found one
+    }
+    break;
   }
-  if (theoretical && h.empirical_min_horizon) {
-    h.conservatism = static_cast<double>(*theoretical) / *h.empirical_min_horizon;
+}
+
+HorizonRecord search_row(const SearchRecord& rec) {
+  const Scenario& b = *rec.task->base;
+  HorizonRecord h{b.system_label,
+                  b.terminal_label,
+                  b.terminal_name,
+                  b.solver_profile,
+                  b.x0_index,
+                  rec.task->goal.label(),
+                  "search",
+                  {},
+                  0,
+                  std::nullopt,
+                  "",
+                  "",
+                  std::nullopt,
+                  std::nullopt,
+                  kMissingNumber};
+  if (rec.reference_failed || !rec.result) {
+    h.bound = rec.reference_failed ? "reference_failed" : "incomplete";
+    h.monotonicity = to_string(Monotonicity::kNotChecked);
+    return h;
   }
+  const SearchResult& r = *rec.result;
+  h.horizons_tested = r.visited;
+  h.closed_loops = static_cast<int>(r.visited.size());
+  h.min_horizon = r.found;
+  const bool at_n_min = r.found && *r.found == rec.task->range.n_min;
+  h.bound = !r.found ? "above_range" : at_n_min && *r.found > 1 ? "at_most" : "exact";
+  h.monotonicity = to_string(r.monotonicity);
+  h.violated_at = r.violated_at;
   return h;
 }
 
 }  // namespace
 
-std::vector<HorizonRecord> minimal_horizons(const std::vector<ResultRecord>& results,
-                                            const std::vector<CertificateRecord>& certificates) {
-  std::map<Key, Pair> pairs;
+std::vector<HorizonRecord> grid_minimal_horizons(const std::vector<ResultRecord>& results,
+                                                 const std::vector<CertificateRecord>& certificates) {
+  std::map<GroupKey, std::map<int, bool>> groups;  // -> horizon -> converged
+  std::map<GroupKey, std::string> strategy;
   for (const auto& r : results) {
-    Pair& p = pairs[{r.system, r.terminal}];
-    HorizonCell& cell = p.by_horizon[r.horizon];
-    cell.all_converged = cell.all_converged && r.converged;
-    cell.x0s.insert(r.x0_index);
-    p.x0s.insert(r.x0_index);
-    p.strategy = r.strategy;
+    const GroupKey key{r.system, r.terminal, r.solver_profile, r.x0_index};
+    auto& cell = groups[key];
+    const auto [it, inserted] = cell.emplace(r.horizon, r.converged);
+    if (!inserted) it->second = it->second && r.converged;
+    strategy[key] = r.strategy;
   }
-  std::map<Key, std::optional<int>> theoretical;
-  for (const auto& c : certificates) theoretical[{c.system, c.terminal}] = c.horizon;
   std::vector<HorizonRecord> out;
-  for (const auto& [key, p] : pairs) {
-    const auto it = theoretical.find(key);
-    out.push_back(horizon_record(key, p, it == theoretical.end() ? std::nullopt : it->second));
+  for (const auto& [key, converged] : groups) {
+    HorizonRecord h{std::get<0>(key),
+                    std::get<1>(key),
+                    strategy[key],
+                    std::get<2>(key),
+                    std::get<3>(key),
+                    "converges",
+                    "grid",
+                    {},
+                    0,
+                    std::nullopt,
+                    "",
+                    "",
+                    std::nullopt,
+                    std::nullopt,
+                    kMissingNumber};
+    read_off_grid(converged, h);
+    set_theoretical(h, certificates);
+    out.push_back(std::move(h));
   }
   return out;
 }
 
-void write_horizons_csv(const std::string& dir_name) {
+std::vector<HorizonRecord> minimal_horizons(const SuiteSpec& spec, const std::vector<Scenario>& all,
+                                            const std::vector<ResultRecord>& results,
+                                            const std::vector<CertificateRecord>& certificates) {
+  const std::vector<SearchGroup> groups = plan_searches(spec, all);
+  if (groups.empty()) return grid_minimal_horizons(results, certificates);
+  KnownOutcomes known;
+  for (const auto& r : results) known[r.scenario_id] = outcome_of(r);
+  std::vector<HorizonRecord> out;
+  for (const SearchRecord& rec : replay_searches(groups, known)) {
+    if (!rec.result && !rec.reference_failed) continue;  // this shard did not run that search
+    HorizonRecord h = search_row(rec);
+    set_theoretical(h, certificates);
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+void write_horizons_csv(const std::string& dir_name, const SuiteSpec* spec,
+                        const std::vector<Scenario>& all) {
   const std::filesystem::path dir(dir_name);
   const auto results = read_result_records(read_csv_file((dir / "results.csv").string()));
   std::vector<CertificateRecord> certificates;
   if (std::filesystem::exists(dir / "certificates.csv")) {
     certificates = read_certificate_records(read_csv_file((dir / "certificates.csv").string()));
   }
+  const auto rows = spec != nullptr ? minimal_horizons(*spec, all, results, certificates)
+                                    : grid_minimal_horizons(results, certificates);
   std::string text = csv_line(horizons_header());
-  for (const auto& h : minimal_horizons(results, certificates)) text += csv_line(horizon_fields(h));
+  for (const auto& h : rows) text += csv_line(horizon_fields(h));
   write_file_text(dir / "horizons.csv", text);
 }
 

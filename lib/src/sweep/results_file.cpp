@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <map>
 
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
@@ -44,27 +43,22 @@ std::size_t complete_lines(const std::string& text) {
   return last_lf == std::string::npos ? 0 : last_lf + 1;
 }
 
-void check_ids(const CsvTable& t, const std::vector<Scenario>& all, std::set<std::string>& ids) {
-  std::set<std::string> known;
-  for (const auto& s : all) known.insert(s.id);
-  const std::size_t col = t.require_column(kScenarioIdColumn);
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    if (!known.contains(t.rows[r][col])) {
+void check_rows(const CsvTable& t, const std::vector<ResultRecord>& rows, const RowOrder& order) {
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (!order.knows(rows[r])) {
       throw Error(
           fmt::format("{}: scenario {} is not in this suite (the suite changed or the directory "
                       "belongs to another one); choose another --out",
-                      t.location(r), t.rows[r][col]));
+                      t.location(r), rows[r].scenario_id));
     }
-    ids.insert(t.rows[r][col]);
   }
 }
 
 }  // namespace
 
-std::set<std::string> resumable_ids(const std::string& path, const std::vector<std::string>& header,
-                                    const std::vector<Scenario>& all, std::size_t& dropped_partial_rows) {
-  std::set<std::string> ids;
-  if (!fs::exists(path)) return ids;
+std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vector<std::string>& header,
+                                         const RowOrder& order, std::size_t& dropped_partial_rows) {
+  if (!fs::exists(path)) return {};
   const auto text = read_file_text(path);
   if (!text) throw Error(fmt::format("{}: cannot read file", path));
   const std::size_t keep = complete_lines(*text);
@@ -73,7 +67,7 @@ std::set<std::string> resumable_ids(const std::string& path, const std::vector<s
       dropped_partial_rows = 1;
       fs::resize_file(path, 0);
     }
-    return ids;
+    return {};
   }
   const CsvTable t = read_csv_string(std::string_view(*text).substr(0, keep), path);
   if (t.header != header) {
@@ -82,28 +76,24 @@ std::set<std::string> resumable_ids(const std::string& path, const std::vector<s
                     "tcbench version?); choose another --out",
                     path));
   }
-  check_ids(t, all, ids);
+  std::vector<ResultRecord> rows = read_result_records(t);
+  check_rows(t, rows, order);
   if (keep < text->size()) {
     dropped_partial_rows = 1;
     fs::resize_file(path, keep);
   }
-  return ids;
+  return rows;
 }
 
-void sort_results(const std::string& path, const std::vector<Scenario>& order) {
+void sort_results(const std::string& path, const RowOrder& order) {
   CsvTable t = read_csv_file(path);
-  const auto col = t.column(kScenarioIdColumn);
-  if (!col) return;
-  std::map<std::string, std::size_t> rank;
-  for (std::size_t i = 0; i < order.size(); ++i) rank.emplace(order[i].id, i);
-  const auto rank_of = [&](const std::vector<std::string>& row) {
-    const auto it = rank.find(row[*col]);
-    return it == rank.end() ? order.size() : it->second;
-  };
-  std::stable_sort(t.rows.begin(), t.rows.end(),
-                   [&](const auto& a, const auto& b) { return rank_of(a) < rank_of(b); });
+  const std::vector<ResultRecord> rows = read_result_records(t);
+  std::vector<std::size_t> index(rows.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  std::stable_sort(index.begin(), index.end(),
+                   [&](std::size_t a, std::size_t b) { return order.rank(rows[a]) < order.rank(rows[b]); });
   std::string text = csv_line(t.header);
-  for (const auto& row : t.rows) text += csv_line(row);
+  for (const std::size_t i : index) text += csv_line(t.rows[i]);
   replace_file_text(path, text);
 }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sweep/row_order.hpp"
+#include "tcbench/io/results_schema.hpp"
 #include "tcbench/suite/scenario.hpp"
 
 namespace tcbench::detail {
@@ -28,15 +30,15 @@ class ResultsFile {
   std::mutex mutex_;
 };
 
-/// The ids already in `path`, for --resume, after checking that the file belongs to this suite
-/// (same header, only ids of `all`). A last row cut off by a crash (no final line feed) was never
-/// finished: it is dropped (dropped_partial_rows = 1), everything before it is kept. Throws,
+/// The rows already in `path`, for --resume, after checking that the file belongs to this suite
+/// (same header, every row known to `order`). A last row cut off by a crash (no final line feed) was
+/// never finished: it is dropped (dropped_partial_rows = 1), everything before it is kept. Throws,
 /// touching nothing, when the file is malformed elsewhere, has another header or holds scenarios
 /// the suite does not have.
-std::set<std::string> resumable_ids(const std::string& path, const std::vector<std::string>& header,
-                                    const std::vector<Scenario>& all, std::size_t& dropped_partial_rows);
+std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vector<std::string>& header,
+                                         const RowOrder& order, std::size_t& dropped_partial_rows);
 
-/// Rewrites `path` with its rows in the order of `order` (by id); rows of unknown ids last, in file order.
-void sort_results(const std::string& path, const std::vector<Scenario>& order);
+/// Rewrites `path` with its rows in the order of `order`, unknown rows last in file order.
+void sort_results(const std::string& path, const RowOrder& order);
 
 }  // namespace tcbench::detail

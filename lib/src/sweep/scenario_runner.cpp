@@ -19,6 +19,7 @@ ResultRecord scenario_record(const Scenario& s) {
   r.x0_index = s.x0_index;
   r.x0.assign(s.x0.data(), s.x0.data() + s.x0.size());
   r.steps = s.closed_loop.steps;
+  r.origin = s.from_search ? kSearchOrigin : kGridOrigin;
   r.status = ScenarioStatus::kError;
   return r;
 }
@@ -36,7 +37,9 @@ void fill_outcome(const ClosedLoopResult& loop, const ReferenceResult& reference
   r.closed_loop_cost = loop.closed_loop_cost;
   r.v_inf = is_usable(reference.status) ? reference.v_inf : kMissingNumber;
   r.v_inf_status = std::string(to_string(reference.status));
-  r.cost_ratio = cost_ratio(loop.closed_loop_cost, reference);
+  // A ratio of a loop that did not converge compares nothing: it is left out (the status says why).
+  r.cost_ratio = loop.converged ? cost_ratio(loop.closed_loop_cost, reference) : kMissingNumber;
+  r.steps_run = loop.steps_run;
   if (loop.first_converged_step >= 0) r.first_converged_step = loop.first_converged_step;
   r.final_state_norm = loop.final_state_norm;
   r.max_constraint_violation = loop.max_constraint_violation;
@@ -70,6 +73,7 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const Problem& problem, c
   }
   ResultRecord& r = out.record;
   fill_outcome(out.loop, reference, r);
+  r.message = describe_outcome(out.loop, scenario.closed_loop);
   r.solve_time_median_s = quantile(medians, 0.5);
   r.solve_time_p95_s = quantile(p95s, 0.5);
   r.solve_cpu_median_s = quantile(cpus, 0.5);

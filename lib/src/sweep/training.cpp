@@ -43,6 +43,7 @@ CertificateRecord certificate_record(const Training& t) {
   r.horizon = c.horizon;
   r.horizon_source = c.horizon_source;
   r.checks_passed = c.checks_passed();
+  for (const auto& name : c.failed_checks()) r.failed_checks += (r.failed_checks.empty() ? "" : "; ") + name;
   for (const auto& k : c.constants) r.constants.emplace_back(k.name, k.value);
   r.offline_time_s = t.trained->offline_time_s;
   r.offline_cpu_s = t.trained->offline_cpu_s;

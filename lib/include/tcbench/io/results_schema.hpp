@@ -61,6 +61,11 @@ ScenarioStatus scenario_status(ClosedLoopStatus status);
 /// A number that is not available (an empty field).
 inline constexpr double kMissingNumber = std::numeric_limits<double>::quiet_NaN();
 
+/// The `origin` of a results.csv row: a closed loop of the suite's grid, or one only a minimal-horizon
+/// search ran (docs/metrics.md). A closed loop both name is a grid row.
+inline constexpr std::string_view kGridOrigin = "grid";
+inline constexpr std::string_view kSearchOrigin = "search";
+
 /// Name of the first column of results.csv, the key that pairs rows across files.
 inline constexpr std::string_view kScenarioIdColumn = "scenario_id";
 
@@ -75,18 +80,20 @@ struct ResultRecord {
   std::size_t x0_index = 0;
   std::vector<double> x0;
   int steps = 0;
+  int steps_run = 0;  ///< steps the loop actually took (fewer than `steps` when it stopped early)
+  std::string origin{kGridOrigin};
   ScenarioStatus status = ScenarioStatus::kError;
   bool converged = false;
   double closed_loop_cost = kMissingNumber;
   double v_inf = kMissingNumber;
   std::string v_inf_status;
-  double cost_ratio = kMissingNumber;
+  double cost_ratio = kMissingNumber;  ///< only for a converged loop
   std::optional<int> first_converged_step;
   double final_state_norm = kMissingNumber;
   double max_constraint_violation = kMissingNumber;
   std::optional<int> solver_failures;
   double ipopt_iterations_median = kMissingNumber;
-  std::string message;
+  std::string message;  ///< why the loop did not converge, or the error; empty for a converged loop
   double solve_time_median_s = kMissingNumber;
   double solve_time_p95_s = kMissingNumber;
   double solve_cpu_median_s = kMissingNumber;
@@ -106,18 +113,27 @@ std::vector<std::string> result_fields(const ResultRecord& record, int max_nx);
 /// field that does not parse.
 std::vector<ResultRecord> read_result_records(const CsvTable& table);
 
-/// One row of horizons.csv: the theoretical and the empirical minimal horizons of a (system,
-/// terminal) over its initial states.
+/// One row of horizons.csv: the empirical minimal horizon of one system, terminal, solver profile
+/// and initial state for one goal, found by a search ([studies] min_horizon) or read off the grid.
 struct HorizonRecord {
   std::string system;
   std::string terminal;
   std::string strategy;
-  std::size_t initial_states = 0;
-  std::vector<int> horizons_tested;  ///< ascending; `;`-separated in the file
-  std::optional<int> theoretical_horizon;
-  std::optional<int> empirical_min_horizon;
-  std::optional<int> raw_min_horizon;
-  double conservatism = kMissingNumber;  ///< theoretical / empirical
+  std::string solver_profile;
+  std::size_t x0_index = 0;
+  std::string goal;  ///< SearchGoal::label(): "converges", "cost_ratio_within=0.001", "matches avi at N = 10"
+  std::string method;                ///< "search" or "grid"
+  std::vector<int> horizons_tested;  ///< in the order a search evaluated them; ascending for the grid
+  int closed_loops = 0;              ///< closed loops the search spent (the horizons tested)
+  std::optional<int> min_horizon;
+  /// "exact": N - 1 was tested and failed (or N = 1); "at_most": nothing smaller was tested, so the
+  /// minimum may lie below; "above_range": nothing tested met the goal; "reference_failed": a horizon
+  /// match whose reference did not converge; "incomplete": a closed loop it needs ran in another shard.
+  std::string bound;
+  std::string monotonicity;  ///< "verified", "violated" or "not_checked" (to_string(Monotonicity))
+  std::optional<int> violated_at;
+  std::optional<int> theoretical_horizon;  ///< the certificate's (goal "converges" only)
+  double conservatism = kMissingNumber;    ///< theoretical / min_horizon
 };
 
 std::vector<std::string> horizons_header();
@@ -134,6 +150,7 @@ struct CertificateRecord {
   std::optional<int> horizon;
   std::string horizon_source;
   bool checks_passed = false;
+  std::string failed_checks;  ///< the names of the failed self-checks, separated by "; "
   /// name -> value, in the certificate's order.
   std::vector<std::pair<std::string, double>> constants;
   std::string error;  ///< why training failed (then there are no constants)

@@ -50,7 +50,12 @@ struct Scenario {
 
   ClosedLoopSettings closed_loop;  ///< steps, convergence_tol, warm_start, on_failure
   ReferenceSettings reference;     ///< V_inf settings
+  /// Not one of the suite's grid points: a minimal-horizon search asked for this horizon.
+  bool from_search = false;
 };
+
+/// `base` at another horizon, with its id (what a search runs); from_search is left to the caller.
+Scenario scenario_at(const Scenario& base, int horizon);
 
 /// The canonical text the id hashes (one "key=value" per line, values escaped); for manifests and
 /// debugging.

@@ -113,12 +113,17 @@ struct SolverProfile {
   SourceLocation location;
 };
 
-/// studies.min_horizon: reserved for a search of the empirical minimal stabilising horizon over
-/// [n_min, n_max]. Parsed and validated only: nothing searches yet (tcbench run says so).
+/// studies.min_horizon: the search of the empirical minimal horizon over [n_min, n_max] per system,
+/// terminal, solver profile and initial state (sweep/horizon_search.hpp): the smallest N whose loop
+/// converges, and with `cost_ratio_within` also the smallest N whose cost is within 1 + delta of V_inf;
+/// every [[report.horizon_match]] then searches too.
 struct MinHorizonStudy {
   bool enabled = false;
   int n_min = 1;
   int n_max = 100;
+  /// Horizons above the found N that must meet the goal too (the monotonicity check).
+  int verify = 3;
+  std::optional<double> cost_ratio_within;
   SourceLocation location;
 };
 

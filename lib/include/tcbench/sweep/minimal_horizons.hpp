@@ -1,24 +1,33 @@
 #pragma once
 /// \file sweep/minimal_horizons.hpp
-/// The empirical minimal horizons of a sweep, set against the theoretical ones: horizons.csv
-/// (docs/metrics.md), computed from results.csv and certificates.csv alone, so that a merged
-/// directory gets the same table as an unsharded run.
+/// The empirical minimal horizons of a sweep, per system, terminal, solver profile and initial state,
+/// set against the theoretical ones: horizons.csv (docs/metrics.md), computed from results.csv and
+/// certificates.csv alone, so that a resumed run and merged shards get the table one run would.
+///
+/// With [studies] min_horizon the rows are the searches' results (sweep/searches.hpp), replayed from
+/// the closed loops in results.csv; without it, they are read off the grid: the smallest tested N
+/// from which every larger tested N converges from that initial state.
 
 #include <string>
 #include <vector>
 
 #include "tcbench/io/results_schema.hpp"
+#include "tcbench/suite/scenario.hpp"
+#include "tcbench/suite/suite.hpp"
 
 namespace tcbench {
 
-/// One row per (system, terminal) of `results`, ordered by system then terminal label. A tested
-/// horizon counts as converged when every initial state of the pair was run there and converged;
-/// empirical_min_horizon is the smallest tested N from which every larger tested N converges,
-/// raw_min_horizon the smallest converged one; theoretical_horizon comes from the pair's certificate.
-std::vector<HorizonRecord> minimal_horizons(const std::vector<ResultRecord>& results,
+/// From the grid rows alone (a suite without searches), ordered by system, terminal, profile, x0.
+std::vector<HorizonRecord> grid_minimal_horizons(const std::vector<ResultRecord>& results,
+                                                 const std::vector<CertificateRecord>& certificates);
+
+/// For `spec` expanded into `all`: the searches' rows when the suite searches, else the grid's.
+std::vector<HorizonRecord> minimal_horizons(const SuiteSpec& spec, const std::vector<Scenario>& all,
+                                            const std::vector<ResultRecord>& results,
                                             const std::vector<CertificateRecord>& certificates);
 
-/// Reads DIR/results.csv and, when present, DIR/certificates.csv; writes DIR/horizons.csv.
-void write_horizons_csv(const std::string& dir);
+/// Reads DIR/results.csv and, when present, DIR/certificates.csv; writes DIR/horizons.csv. Without a
+/// suite (`spec` null) the grid method applies.
+void write_horizons_csv(const std::string& dir, const SuiteSpec* spec, const std::vector<Scenario>& all);
 
 }  // namespace tcbench

@@ -47,17 +47,22 @@ class SweepObserver {
  public:
   virtual ~SweepObserver() = default;
   virtual void on_training(const std::string& /*system*/, const std::string& /*terminal*/) {}
-  virtual void on_start(std::size_t /*to_run*/, std::size_t /*skipped*/) {}
-  virtual void on_scenario_done(std::size_t /*done*/, std::size_t /*to_run*/, const std::string& /*status*/) {
+  /// The grid scenarios to run now and the minimal-horizon search groups of this run.
+  virtual void on_start(std::size_t /*grid_to_run*/, std::size_t /*skipped*/, std::size_t /*search_groups*/) {
   }
+  /// After every closed loop run now (grid or search), with the count so far.
+  virtual void on_scenario_done(std::size_t /*done*/, const std::string& /*status*/) {}
+  /// After every search group.
+  virtual void on_search_group_done(std::size_t /*done*/, std::size_t /*total*/) {}
 };
 
 struct SweepSummary {
-  std::size_t in_shard = 0;   ///< scenarios of this shard
-  std::size_t skipped = 0;    ///< already in results.csv (resume)
-  std::size_t run = 0;        ///< run now
-  std::size_t converged = 0;  ///< among those run now
-  std::size_t errors = 0;     ///< rows with status "error" among those run now
+  std::size_t in_shard = 0;       ///< scenarios of this shard
+  std::size_t skipped = 0;        ///< already in results.csv (resume)
+  std::size_t run = 0;            ///< run now (grid and search closed loops)
+  std::size_t converged = 0;      ///< among those run now
+  std::size_t errors = 0;         ///< rows with status "error" among those run now
+  std::size_t search_groups = 0;  ///< minimal-horizon search groups of this shard
   /// 1 when --resume found a last row cut off by a crash (no final line feed) and dropped it.
   std::size_t dropped_partial_rows = 0;
   bool interrupted = false;
