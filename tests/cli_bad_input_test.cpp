@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "tcbench/io/csv.hpp"
 #include "test_support.hpp"
 
 namespace tcbench {
@@ -294,17 +295,29 @@ TEST_F(BadInput, EveryVerbRefusesBadFlags) {
 }
 
 // Not an error, but not silent either: a study that is parsed but not implemented says so.
-TEST_F(BadInput, AnUnimplementedStudyIsSaidOutLoud) {
-  write("mh.toml", kGood + "\n[studies]\nmin_horizon = { n_min = 1, n_max = 60 }\n");
+TEST_F(BadInput, TheMinimalHorizonSearchRunsAndSaysWhatItFound) {
+  // 20 steps are too few for orbital to converge at any N: every search ends above its range.
+  write("mh.toml", kGood + "\n[studies]\nmin_horizon = { n_min = 1, n_max = 4, verify = 1 }\n");
   const auto r = tcbench("run mh.toml --out out -q");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(r.out,
-            "tcbench: note: mh.toml:16:15: studies.min_horizon is not implemented yet (no search runs); "
-            "horizons.csv's empirical minimum is over the horizons the suite lists\n");
-  write("off.toml", kGood + "\n[studies]\nmin_horizon = false\n");
-  const auto off = tcbench("run off.toml --out out-off -q");
-  EXPECT_EQ(off.exit_code, 0) << off.out;
-  EXPECT_EQ(off.out, "");
+  EXPECT_EQ(r.out, "");
+  const CsvTable h = read_csv_file((root_ / "out" / "horizons.csv").string());
+  ASSERT_EQ(h.rows.size(), 1u);
+  EXPECT_EQ(h.rows[0][*h.column("method")], "search");
+  EXPECT_EQ(h.rows[0][*h.column("bound")], "above_range");
+  EXPECT_EQ(h.rows[0][*h.column("horizons_tested")], "1;2;4");
+  const CsvTable results = read_csv_file((root_ / "out" / "results.csv").string());
+  std::size_t search_rows = 0;
+  for (const auto& row : results.rows) {
+    if (row[*results.column("origin")] != "search") continue;
+    ++search_rows;
+    EXPECT_NE(row[*results.column("message")], "");  // not converged, so it says why
+    EXPECT_EQ(row[*results.column("cost_ratio")], "");
+  }
+  EXPECT_EQ(search_rows, 3u);  // 1, 2, 4; N = 5 is the grid's
+  std::ifstream report(root_ / "out" / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find(" > 4 |"), std::string::npos) << md;
 }
 
 TEST_F(BadInput, TheGridLimitIsLiftedOnlyByForce) {

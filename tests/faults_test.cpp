@@ -100,7 +100,11 @@ TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
     EXPECT_EQ(singular["solver_failures"], "1");
     EXPECT_EQ(singular["v_inf_status"], "invalid_number_detected");
     EXPECT_EQ(singular["cost_ratio"], "");
-    EXPECT_EQ(singular["message"], "");
+    // Every failure says why: here the first solve's status at step 0.
+    EXPECT_NE(singular["message"].find("first failed solve at step 0 (invalid_number_detected)"),
+              std::string::npos)
+        << singular["message"];
+    EXPECT_EQ(singular["steps_run"], "0");
   }
   // The ordinary state: a normal loop with the default profile (30 steps are too few to converge) ...
   EXPECT_EQ((rows[{"lqr", "default", "1"}]["status"]), "not_converged");
@@ -115,7 +119,7 @@ TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
   const std::string md = report();
   EXPECT_NE(md.find("| `stopped`             |         5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `not_converged`       |         1 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("6 scenarios did not converge:"), std::string::npos) << md;
+  EXPECT_NE(md.find("6 grid scenarios did not converge:"), std::string::npos) << md;
 }
 
 TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {

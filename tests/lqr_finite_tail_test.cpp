@@ -491,8 +491,11 @@ TEST(LqrFiniteTailStrategy, LinearOrbitalCertificateMatchesClosedForms) {
   EXPECT_EQ(*c.horizon, horizon::ka_horizon(C, rho, eps, vbar, 14));
   EXPECT_EQ(constant(c, "n0"), horizon::n0(C / (1 - rho), eps, vbar));
   EXPECT_TRUE(c.checks_passed());
-  ASSERT_EQ(c.checks.size(), 2U);
+  // Its own two checks, then the two every strategy gets (the bound applies, V_f >= 0 on X).
+  ASSERT_EQ(c.checks.size(), 4U);
   EXPECT_GE(c.checks[0].worst_margin, 0.0);
+  EXPECT_EQ(c.checks[2].name, "horizon_bound_applies");
+  EXPECT_EQ(c.checks[3].name, "vf_nonnegative_on_x");
   // Linear model: V_f = x'P_14 x.
   const Vector x = Vector::Constant(4, 0.1);
   EXPECT_GT(t.cost->value(x), 0.0);

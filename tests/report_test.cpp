@@ -370,10 +370,12 @@ void write_fixture(const fs::path& dir, const std::vector<std::string>& rows) {
              "lin,lqr,lqr,4,ka finite tail,true,3.66,0.91,1.23456789,0.5,0.49\n");
   write_file(
       dir / "horizons.csv",
-      "system,terminal,strategy,initial_states,horizons_tested,theoretical_horizon,empirical_min_horizon,"
-      "raw_min_horizon,conservatism\n"
-      "lin,lqr,lqr,2,5;10,4,5,5,0.8\n"
-      "lin,zero,zero,2,5;10,,10,10,\n");
+      "system,terminal,strategy,solver_profile,x0_index,goal,method,horizons_tested,closed_loops,min_horizon,"
+      "bound,monotonicity,violated_at,theoretical_horizon,conservatism\n"
+      "lin,lqr,lqr,default,0,converges,grid,5;10,2,5,at_most,verified,,4,0.8\n"
+      "lin,lqr,lqr,default,1,converges,grid,5;10,2,5,at_most,verified,,4,0.8\n"
+      "lin,zero,zero,default,0,converges,grid,5;10,2,10,at_most,not_checked,,,\n"
+      "lin,zero,zero,default,1,converges,grid,5;10,2,10,at_most,not_checked,,,\n");
   write_file(
       dir / "suite.toml",
       "[suite]\nname = \"fixture\"\ndescription = \"A small suite\"\n\n"
@@ -438,8 +440,9 @@ TEST(Report, TablesFailuresAndEnvironment) {
   // The suite echoed.
   EXPECT_NE(md.find("```toml\n[suite]\nname = \"fixture\""), std::string::npos);
   // Strategies in suite order (zero before lqr); N = 10 is the largest horizon where all converged.
-  const auto zero_row = s.find("| `zero` | `zero` | n/a | 10 | 10 | n/a | 1.6 | 2/4 | 2 | 4 |");
-  const auto lqr_row = s.find("| `lqr` | `lqr` | 4 | 5 | 5 | 0.8 | 1.06 | 4/4 | 2 | 4 |");
+  // Only grid horizons at and above 5 were tested, so the empirical N is an upper bound.
+  const auto zero_row = s.find("| `zero` | `zero` | n/a | ≤ 10 | n/a | 1.6 | 2/2 | 2 | 4 |");
+  const auto lqr_row = s.find("| `lqr` | `lqr` | 4 | ≤ 5 | 0.8 | 1.06 | 2/2 | 2 | 4 |");
   EXPECT_NE(zero_row, std::string::npos) << s;
   EXPECT_NE(lqr_row, std::string::npos) << s;
   EXPECT_LT(zero_row, lqr_row);
@@ -447,12 +450,17 @@ TEST(Report, TablesFailuresAndEnvironment) {
   // Certificates: every constant, 6 significant digits, the horizon as an integer.
   EXPECT_NE(s.find("| `gamma` | n/a | 1.23457 |"), std::string::npos) << s;
   EXPECT_NE(s.find("| `horizon` | n/a | 4 |"), std::string::npos);
-  EXPECT_NE(s.find("| `horizon_source` | n/a | ka finite tail |"), std::string::npos);
+  // Prose goes below the table, the cell names its note.
+  EXPECT_NE(s.find("| `horizon_source` | n/a | note 1 |"), std::string::npos);
+  EXPECT_NE(s.find("1. `lqr` `horizon_source`: ka finite tail"), std::string::npos) << s;
   EXPECT_NE(s.find("| `offline_time_s` | 0.0001 | 0.5 |"), std::string::npos);
   // Failures: every non-converged row, sorted, with its message escaped.
-  EXPECT_NE(s.find("| `00000000000000b1` | `zero` | 5 | 0 | `not_converged` | |"), std::string::npos) << s;
-  EXPECT_NE(s.find("| `00000000000000b2` | `zero` | 5 | 1 | `error` | Ipopt said: bad, \"really\" \\| bad |"),
-            std::string::npos)
+  EXPECT_NE(s.find("| `00000000000000b1` | `zero` | 5 | 0 | `not_converged` | 0/50 | |"), std::string::npos)
+      << s;
+  EXPECT_NE(
+      s.find(
+          "| `00000000000000b2` | `zero` | 5 | 1 | `error` | 0/50 | Ipopt said: bad, \"really\" \\| bad |"),
+      std::string::npos)
       << s;
   EXPECT_EQ(s.find("| `00000000000000a1` |"), std::string::npos);
   // Plots disabled: said once, nothing embedded, nothing written.
@@ -520,7 +528,7 @@ TEST(Report, SaysPlotsWereSkippedWithoutGnuplot) {
               "complete."),
       std::string::npos);
   EXPECT_EQ(md.find("!["), std::string::npos);
-  EXPECT_NE(squash(md).find("| `zero` | `zero` | n/a | 10 |"), std::string::npos);  // still complete
+  EXPECT_NE(squash(md).find("| `zero` | `zero` | n/a | ≤ 10 |"), std::string::npos);  // still complete
   EXPECT_TRUE(fs::exists(dir.path() / "plots" / "cost-ratio_lin.gp"));
   EXPECT_FALSE(fs::exists(dir.path() / "plots" / "cost-ratio_lin.svg"));
 }
@@ -572,9 +580,8 @@ TEST(Report, OptionalFilesMayBeMissing) {
   EXPECT_NE(md.find("# tcbench report: tcbench\\_report\\_test\\_minimal\\_"), std::string::npos);
   EXPECT_NE(md.find("environment.json not found"), std::string::npos);
   EXPECT_NE(md.find("certificates.csv not found"), std::string::npos);
-  EXPECT_NE(squash(md).find("| `lqr` | `lqr` | n/a | n/a | n/a | n/a | 1.25 | 1/1 |"), std::string::npos)
-      << md;
-  EXPECT_NE(md.find("None: every scenario converged."), std::string::npos);
+  EXPECT_NE(squash(md).find("| `lqr` | `lqr` | n/a | n/a | n/a | 1.25 | 1/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("None: every grid scenario converged."), std::string::npos);
 }
 
 TEST(Report, MalformedInputsNameFileAndLine) {

@@ -62,6 +62,8 @@ TEST(ResultsSchema, ColumnsAreTheDocumentedOnes) {
                                           "x0_2",
                                           "x0_3",
                                           "steps",
+                                          "steps_run",
+                                          "origin",
                                           "status",
                                           "converged",
                                           "closed_loop_cost",
@@ -82,9 +84,9 @@ TEST(ResultsSchema, ColumnsAreTheDocumentedOnes) {
   EXPECT_EQ(results_header(3), expected);
   EXPECT_EQ(results_header(3).front(), kScenarioIdColumn);
   EXPECT_EQ(horizons_header(),
-            (std::vector<std::string>{"system", "terminal", "strategy", "initial_states", "horizons_tested",
-                                      "theoretical_horizon", "empirical_min_horizon", "raw_min_horizon",
-                                      "conservatism"}));
+            (std::vector<std::string>{"system", "terminal", "strategy", "solver_profile", "x0_index", "goal",
+                                      "method", "horizons_tested", "closed_loops", "min_horizon", "bound",
+                                      "monotonicity", "violated_at", "theoretical_horizon", "conservatism"}));
 }
 
 TEST(ResultsSchema, OnlyTimingsEndInSeconds) {
@@ -164,17 +166,19 @@ TEST(ResultsSchema, BadFieldsNameFileLineAndColumn) {
 }
 
 TEST(ResultsSchema, CertificatesJoinTheirConstantsInFirstSeenOrder) {
-  CertificateRecord lqr{"orbital", "lqr", "lqr", 138, "seed B", true, {{"gamma", 29.1}, {"epsilon", 0.72}},
+  CertificateRecord lqr{"orbital", "lqr", "lqr", 138,
+                        "seed B",  true,  "",    {{"gamma", 29.1}, {"epsilon", 0.72}},
                         "",        0.001, 0.001};
-  CertificateRecord tail{"orbital", "tail", "lqr-tail", 145, "KA", false, {{"C", 3.7}, {"gamma", 40.7}},
-                         "",        0.2,    0.2};
-  CertificateRecord failed{"orbital",        "avi",          "avi",         std::nullopt, "", false, {},
+  CertificateRecord tail{
+      "orbital", "tail", "lqr-tail", 145, "KA", false, "decay_bound", {{"C", 3.7}, {"gamma", 40.7}},
+      "",        0.2,    0.2};
+  CertificateRecord failed{"orbital",        "avi",          "avi",         std::nullopt, "", false, "", {},
                            "no convergence", kMissingNumber, kMissingNumber};
   const std::string text = certificates_text({lqr, tail, failed});
   EXPECT_EQ(
       text.substr(0, text.find('\n')),
-      "system,terminal,strategy,horizon,horizon_source,checks_passed,gamma,epsilon,C,error,offline_time_s,"
-      "offline_cpu_s");
+      "system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,gamma,epsilon,C,error,"
+      "offline_time_s,offline_cpu_s");
   const auto back = read_certificate_records(read_csv_string(text, "certificates.csv"));
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(certificates_text(back), text);
@@ -196,27 +200,38 @@ ResultRecord loop(const std::string& terminal, int n, std::size_t x0, bool conve
   return r;
 }
 
-TEST(MinimalHorizons, FromTheTestedHorizonsAndTheCertificate) {
-  // t converges from both states at 5, not from state 1 at 10, again at 20 and 40: raw 5, empirical 20.
+TEST(MinimalHorizons, ReadOffTheGridPerInitialState) {
+  // From state 0, t converges at every tested horizon: at most 5 (nothing below was tested). From
+  // state 1 it fails at 10 and converges again from 20 on: 20, and the success at 5 below a failure is
+  // a goal that is not monotone in N. u never converges: above the range.
   std::vector<ResultRecord> rows{loop("t", 5, 0, true),   loop("t", 5, 1, true),  loop("t", 10, 0, true),
                                  loop("t", 10, 1, false), loop("t", 20, 0, true), loop("t", 20, 1, true),
                                  loop("t", 40, 1, true),  loop("t", 40, 0, true), loop("u", 40, 0, false)};
-  const CertificateRecord cert{"s", "t", "t", 60, "", true, {}, "", 0.0, 0.0};
-  const auto h = minimal_horizons(rows, {cert});
-  ASSERT_EQ(h.size(), 2u);
+  const CertificateRecord cert{"s", "t", "t", 60, "", true, "", {}, "", 0.0, 0.0};
+  const auto h = grid_minimal_horizons(rows, {cert});
+  ASSERT_EQ(h.size(), 3u);
   EXPECT_EQ(h[0].terminal, "t");
+  EXPECT_EQ(h[0].x0_index, 0u);
+  EXPECT_EQ(h[0].method, "grid");
+  EXPECT_EQ(h[0].goal, "converges");
   EXPECT_EQ(h[0].horizons_tested, (std::vector<int>{5, 10, 20, 40}));
-  EXPECT_EQ(h[0].initial_states, 2u);
-  EXPECT_EQ(h[0].raw_min_horizon, 5);
-  EXPECT_EQ(h[0].empirical_min_horizon, 20);
+  EXPECT_EQ(h[0].min_horizon, 5);
+  EXPECT_EQ(h[0].bound, "at_most");
+  EXPECT_EQ(h[0].monotonicity, "verified");
   EXPECT_EQ(h[0].theoretical_horizon, 60);
-  EXPECT_DOUBLE_EQ(h[0].conservatism, 3.0);
-  EXPECT_FALSE(h[1].empirical_min_horizon);
-  EXPECT_FALSE(h[1].raw_min_horizon);
+  EXPECT_DOUBLE_EQ(h[0].conservatism, 12.0);
+  EXPECT_EQ(h[1].x0_index, 1u);
+  EXPECT_EQ(h[1].min_horizon, 20);
+  EXPECT_EQ(h[1].bound, "at_most");  // 19 was not tested
+  EXPECT_EQ(h[1].monotonicity, "violated");
+  EXPECT_EQ(h[1].violated_at, 10);
+  EXPECT_EQ(h[2].terminal, "u");
+  EXPECT_FALSE(h[2].min_horizon);
+  EXPECT_EQ(h[2].bound, "above_range");
   // The row reads back from its text.
-  const std::string text = csv_line(horizons_header()) + csv_line(horizon_fields(h[0]));
-  EXPECT_EQ(horizon_fields(read_horizon_records(read_csv_string(text, "h.csv"))[0]), horizon_fields(h[0]));
-  EXPECT_EQ(horizon_fields(h[0])[4], "5;10;20;40");
+  const std::string text = csv_line(horizons_header()) + csv_line(horizon_fields(h[1]));
+  EXPECT_EQ(horizon_fields(read_horizon_records(read_csv_string(text, "h.csv"))[0]), horizon_fields(h[1]));
+  EXPECT_EQ(horizon_fields(h[1])[7], "5;10;20;40");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The sweeper end to end through the tcbench binary: identical results at 1 and 2 threads, merged
 // shards equal the unsharded run, and an interrupted then resumed sweep equals an uninterrupted one
-// (all on the non-timing columns, i.e. those whose names do not end in _s).
+// (all on the non-timing columns, i.e. those whose names do not end in _s), with minimal-horizon
+// searches on top of the grid.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,6 +34,10 @@ name = "lqr"
 
 [horizons]
 list = [5, 10, 15]
+
+# The searches' closed loops are rows too: threads, shards and resume must keep them exact as well.
+[studies]
+min_horizon = { n_min = 1, n_max = 16, verify = 2 }
 
 [report]
 notes = "sweep-notes.md"
@@ -120,10 +125,10 @@ TEST_F(SweepTest, SameResultsAtOneAndTwoThreads) {
   run("--jobs 1 --out " + dir("j1"));
   run("--jobs 2 --out " + dir("j2"));
   const auto a = comparable(dir("j1")), b = comparable(dir("j2"));
-  ASSERT_EQ(a.size(), 12u);
+  ASSERT_EQ(a.size(), 28u);  // 12 grid rows and 16 of the searches
   EXPECT_EQ(a, b);
   // The unsorted files agree too: results.csv is rewritten in expansion order at the end.
-  EXPECT_EQ(read_csv_file(dir("j1") + "/results.csv").rows.size(), 12u);
+  EXPECT_EQ(read_csv_file(dir("j1") + "/results.csv").rows.size(), 28u);
   for (const char* f : {"certificates.csv", "horizons.csv", "report.md", "environment.json", "suite.toml"}) {
     EXPECT_TRUE(fs::exists(dir("j2") + "/" + f)) << f;
   }
@@ -136,7 +141,7 @@ TEST_F(SweepTest, MergedShardsEqualTheUnshardedRun) {
   const auto s1 = comparable(dir("s1")), s2 = comparable(dir("s2"));
   EXPECT_FALSE(s1.empty());
   EXPECT_FALSE(s2.empty());
-  EXPECT_EQ(s1.size() + s2.size(), 12u);
+  EXPECT_EQ(s1.size() + s2.size(), 28u);
   const auto m = run_command(
       tcbench_binary() + " merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"), true);
   ASSERT_EQ(m.exit_code, 0) << m.out;
@@ -160,7 +165,7 @@ TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
   ASSERT_EQ(r.exit_code, 130) << r.out;
   EXPECT_NE(r.out.find("--resume"), std::string::npos) << r.out;
   const auto partial = comparable(dir("cut"));
-  EXPECT_LT(partial.size(), 12u);
+  EXPECT_LT(partial.size(), 28u);
   // Without --resume the existing results are refused and left untouched.
   const auto refused = run_command(tcbench_binary() + " run " + suite_ + " -q --out " + dir("cut"), true);
   EXPECT_EQ(refused.exit_code, 2) << refused.out;
@@ -174,7 +179,7 @@ TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
 TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
   run("--jobs 2 --out " + dir("full"));
   const auto full = comparable(dir("full"));
-  ASSERT_EQ(full.size(), 12u);
+  ASSERT_EQ(full.size(), 28u);
 
   // Starts a slow run of the suite in the background (timing mode repeats every closed loop 5 times,
   // so each scenario takes most of a second or more; the rows are the same), waits until its first row
@@ -198,7 +203,7 @@ TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
       << r.out;
   const auto partial = comparable(dir("cut"));
   EXPECT_GE(partial.size(), 1u);
-  EXPECT_LT(partial.size(), 12u);
+  EXPECT_LT(partial.size(), 28u);
   run("--jobs 2 --resume --out " + dir("cut"));
   EXPECT_EQ(comparable(dir("cut")), full);
 

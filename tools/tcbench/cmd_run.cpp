@@ -52,44 +52,69 @@ struct RunArgs {
   bool no_trajectories = false;
 };
 
-// Progress on stderr: a bar on a terminal, one line per 10% otherwise. Called from worker threads.
+// Progress on stderr: a bar on a terminal, one line per 10% otherwise; the grid first, then the
+// minimal-horizon searches by group (how many closed loops a search needs is not known in advance).
+// Called from worker threads.
 class Progress final : public SweepObserver {
  public:
   explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
   void on_training(const std::string& system, const std::string& terminal) override {
     if (!quiet_) fmt::print(stderr, "training {} on {}\n", terminal, system);
   }
-  void on_start(std::size_t to_run, std::size_t skipped) override {
+  void on_start(std::size_t grid_to_run, std::size_t skipped, std::size_t search_groups) override {
     start_ = std::chrono::steady_clock::now();
-    if (!quiet_) fmt::print(stderr, "running {} scenarios ({} already done)\n", to_run, skipped);
+    grid_ = grid_to_run;
+    if (quiet_) return;
+    fmt::print(stderr, "running {} scenarios ({} already done)", grid_to_run, skipped);
+    if (search_groups > 0)
+      fmt::print(stderr, ", then {} minimal-horizon search group{}", search_groups,
+                 search_groups == 1 ? "" : "s");
+    fmt::print(stderr, "\n");
   }
-  void on_scenario_done(std::size_t done, std::size_t total, const std::string& status) override {
+  void on_scenario_done(std::size_t done, const std::string& status) override {
     if (quiet_) return;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (status != "converged") ++not_converged_;
+    loops_ = done;
+    if (done <= grid_) show("scenarios", done, grid_);
+  }
+  void on_search_group_done(std::size_t done, std::size_t total) override {
+    if (quiet_) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!in_searches_) {
+      in_searches_ = true;
+      last_decile_ = 0;
+      start_ = std::chrono::steady_clock::now();
+    }
+    show("search groups", done, total);
+  }
+
+ private:
+  void show(const char* what, std::size_t done, std::size_t total) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
     if (tty_) {
       const int width = 30;
       const int filled = total ? static_cast<int>(width * done / total) : width;
-      fmt::print(stderr, "\r[{:<{}}] {}/{}  {:.1f}/s  ETA {:.0f}s  not converged {}",
-                 std::string(filled, '#'), width, done, total, rate, eta, not_converged_);
+      fmt::print(stderr, "\r[{:<{}}] {}/{} {}  ETA {:.0f}s  closed loops {}, not converged {}",
+                 std::string(filled, '#'), width, done, total, what, eta, loops_, not_converged_);
       if (done == total) fmt::print(stderr, "\n");
     } else {
       const std::size_t decile = total ? 10 * done / total : 10;
       if (decile > last_decile_) {
         last_decile_ = decile;
-        fmt::print(stderr, "{}% ({}/{}), {:.1f} scenarios/s, ETA {:.0f}s\n", 10 * decile, done, total, rate,
-                   eta);
+        fmt::print(stderr, "{}% ({}/{} {}), ETA {:.0f}s\n", 10 * decile, done, total, what, eta);
       }
     }
   }
 
- private:
   bool quiet_, tty_;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
+  std::size_t grid_ = 0;
+  std::size_t loops_ = 0;
+  bool in_searches_ = false;
   std::size_t last_decile_ = 0;
   std::size_t not_converged_ = 0;
 };
@@ -112,15 +137,6 @@ int run_suite(const RunArgs& a) {
   // Parse and validate everything before creating anything.
   const SuiteSpec spec = parse_suite_file(a.suite);
   const std::vector<Scenario> scenarios = expand(spec, a.force);
-  if (spec.studies.min_horizon.enabled) {
-    // Accepted so that suites written for the planned search stay valid, but said out loud: nothing
-    // searches yet, and a reader of horizons.csv must know what its minimum is taken over.
-    fmt::print(stderr,
-               "tcbench: note: {}:{}:{}: studies.min_horizon is not implemented yet (no search runs); "
-               "horizons.csv's empirical minimum is over the horizons the suite lists\n",
-               a.suite, spec.studies.min_horizon.location.line, spec.studies.min_horizon.location.column);
-  }
-
   SweepOptions o;
   o.out_dir = a.out.empty() ? "reports/" + spec.name : a.out;
   o.jobs = a.jobs;

@@ -59,6 +59,8 @@ nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const 
   j["terminal"] = a.terminal;
   j["horizon"] = a.horizon;
   j["steps"] = a.steps;
+  j["steps_run"] = r.steps_run;
+  j["message"] = r.message;
   j["x0"] = r.x0;
   j["closed_loop_cost"] = r.closed_loop_cost;
   j["v_inf"] = json_number(r.v_inf);
@@ -85,11 +87,18 @@ nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const 
 void print_outcome(const SimulateArgs& a, const ResultRecord& r) {
   fmt::print("{} with terminal '{}' at N = {} from x0 = [{}], {} steps\n", a.system, a.terminal, a.horizon,
              fmt::join(r.x0, ", "), a.steps);
-  fmt::print("  status            {}{}\n", to_string(r.status), r.converged ? " (converged)" : "");
+  fmt::print("  status            {}\n", to_string(r.status));
+  if (!r.message.empty()) fmt::print("  why               {}\n", r.message);
+  fmt::print("  steps run         {} of {}\n", r.steps_run, r.steps);
   fmt::print("  closed-loop cost  {:.6f}\n", r.closed_loop_cost);
   if (std::isfinite(r.v_inf)) {
     fmt::print("  V_inf (N={})     {:.6f}\n", a.reference_horizon, r.v_inf);
-    fmt::print("  cost ratio        {:.6f}\n", r.cost_ratio);
+    // A loop that did not converge has not paid its full cost: a ratio would mislead.
+    if (r.converged) {
+      fmt::print("  cost ratio        {:.6f}\n", r.cost_ratio);
+    } else {
+      fmt::print("  cost ratio        none (the loop did not converge)\n");
+    }
   } else {
     fmt::print("  V_inf             unavailable (reference solve: {})\n", r.v_inf_status);
   }

@@ -29,6 +29,7 @@ int run_train(const TrainArgs& a) {
     j["offline_time_s"] = t.offline_time_s;
     j["offline_cpu_s"] = t.offline_cpu_s;
     j["checks_passed"] = c.checks_passed();
+    j["failed_checks"] = c.failed_checks();
     nlohmann::json constants = nlohmann::json::array();
     for (const auto& k : c.constants)
       constants.push_back({{"name", k.name}, {"value", json_number(k.value)}, {"how", k.how}});

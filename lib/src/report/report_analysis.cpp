@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "tcbench/horizon.hpp"
@@ -31,7 +32,7 @@ std::optional<double> as_optional(std::optional<int> v) {
 std::vector<std::string> report_systems(const ReportInputs& in) {
   std::set<std::string> set;
   for (const auto& r : in.results) set.insert(r.system);
-  for (const auto& [key, h] : in.horizons) set.insert(key.first);
+  for (const auto& [key, h] : in.horizons) set.insert(std::get<0>(key));
   if (in.certificates) {
     for (const auto& c : *in.certificates) set.insert(c.system);
   }
@@ -48,7 +49,7 @@ std::vector<std::string> terminals_of(const ReportInputs& in, const Order& order
     if (r.system == system) set.insert(r.terminal);
   }
   for (const auto& [key, h] : in.horizons) {
-    if (key.first == system) set.insert(key.second);
+    if (std::get<0>(key) == system) set.insert(std::get<1>(key));
   }
   if (in.certificates) {
     for (const auto& c : *in.certificates) {
@@ -72,13 +73,14 @@ std::vector<Group> groups_of(const ReportInputs& in, const Order& terminal_order
       g.terminal = terminal;
       g.profile = r.solver_profile;
       if (g.strategy.empty()) g.strategy = r.strategy;
-      g.rows.push_back(&r);
+      (r.origin == kSearchOrigin ? g.search_rows : g.rows).push_back(&r);
     }
     if (by_profile.empty()) {
       Group g;
       g.terminal = terminal;
-      if (const auto it = in.horizons.find({system, terminal}); it != in.horizons.end())
-        g.strategy = it->second.strategy;
+      for (const auto& [key, h] : in.horizons) {
+        if (std::get<0>(key) == system && std::get<1>(key) == terminal) g.strategy = h.strategy;
+      }
       groups.push_back(std::move(g));
       continue;
     }
@@ -106,27 +108,63 @@ std::string first_profile(const std::vector<Group>& groups) {
 
 namespace {
 
-// Whether every scenario of `g` at horizon n converged (false when it has none there).
-bool all_converged_at(const Group& g, int n) {
-  bool seen = false;
+// The initial states of `g` tested at n, and those that converged there.
+std::pair<std::set<std::size_t>, std::set<std::size_t>> states_at(const Group& g, int n) {
+  std::set<std::size_t> tested, converged;
   for (const ResultRecord* r : g.rows) {
     if (r->horizon != n) continue;
-    seen = true;
-    if (r->status != ScenarioStatus::kConverged) return false;
+    tested.insert(r->x0_index);
+    if (r->status == ScenarioStatus::kConverged) converged.insert(r->x0_index);
   }
-  return seen;
+  return {tested, converged};
+}
+
+// The common converged set at n over the groups with rows that converged from anything there; empty
+// when some such group was not tested at n.
+std::set<std::size_t> common_at(const std::vector<Group>& groups, int n) {
+  std::optional<std::set<std::size_t>> common;
+  for (const auto& g : groups) {
+    if (g.rows.empty()) continue;
+    const auto [tested, converged] = states_at(g, n);
+    if (tested.empty()) return {};
+    if (converged.empty()) continue;  // marked "none of n", does not blank the others
+    if (!common) {
+      common = converged;
+      continue;
+    }
+    std::set<std::size_t> both;
+    std::set_intersection(common->begin(), common->end(), converged.begin(), converged.end(),
+                          std::inserter(both, both.begin()));
+    common = std::move(both);
+  }
+  return common.value_or(std::set<std::size_t>{});
+}
+
+bool all_converged_at(const std::vector<Group>& groups, int n) {
+  return std::all_of(groups.begin(), groups.end(), [&](const Group& g) {
+    if (g.rows.empty()) return true;
+    const auto [tested, converged] = states_at(g, n);
+    return !tested.empty() && tested == converged;
+  });
 }
 
 }  // namespace
 
-std::optional<int> comparison_horizon(const std::vector<Group>& groups, const std::set<int>& horizons) {
+std::optional<Comparison> comparison_horizon(const std::vector<Group>& groups,
+                                             const std::set<int>& horizons) {
   if (std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.rows.empty(); })) return {};
+  // The largest horizon where everything converged; failing that, the largest where the strategies
+  // that converged share the most initial states.
   for (auto it = horizons.rbegin(); it != horizons.rend(); ++it) {
-    if (std::all_of(groups.begin(), groups.end(),
-                    [&](const Group& g) { return g.rows.empty() || all_converged_at(g, *it); }))
-      return *it;
+    if (all_converged_at(groups, *it)) return Comparison{*it, common_at(groups, *it), true};
   }
-  return std::nullopt;
+  std::optional<Comparison> best;
+  for (auto it = horizons.rbegin(); it != horizons.rend(); ++it) {
+    std::set<std::size_t> common = common_at(groups, *it);
+    if (!common.empty() && (!best || common.size() > best->initial_states.size()))
+      best = Comparison{*it, std::move(common), false};
+  }
+  return best;
 }
 
 namespace {

@@ -19,7 +19,8 @@ struct Group {
   std::string terminal;
   std::string profile;
   std::string strategy;
-  std::vector<const ResultRecord*> rows;
+  std::vector<const ResultRecord*> rows;         ///< the grid's closed loops
+  std::vector<const ResultRecord*> search_rows;  ///< the minimal-horizon searches' (origin search)
 };
 
 /// Median of the non-NaN values; NaN when there are none.
@@ -36,8 +37,16 @@ std::vector<Group> groups_of(const ReportInputs& in, const Order& terminal_order
 std::string group_label(const Group& g, bool with_profile);
 /// The first solver profile with rows.
 std::string first_profile(const std::vector<Group>& groups);
-/// The largest tested N at which every group with rows has scenarios and all of them converged.
-std::optional<int> comparison_horizon(const std::vector<Group>& groups, const std::set<int>& horizons);
+/// The horizon the strategies table compares cost ratios at, and the initial states it compares on.
+struct Comparison {
+  int horizon = 0;
+  std::set<std::size_t> initial_states;  ///< converged for every strategy that converged at all there
+  bool everything_converged = false;     ///< every terminal from every initial state
+};
+/// The largest tested N at which every group with rows converged from every initial state; failing
+/// that, the largest N whose common set is largest (a strategy that converged from none there does
+/// not count: it is marked, not allowed to blank the others).
+std::optional<Comparison> comparison_horizon(const std::vector<Group>& groups, const std::set<int>& horizons);
 
 /// A [[report.horizon_match]]: for each compared terminal, the smallest tested N at which it does at
 /// least as well as the reference closed loop from every initial state (converged, cost ratio no

@@ -20,6 +20,9 @@ namespace {
 struct Quantity {
   std::string name;
   std::function<std::string(const CertificateRecord&)> cell;
+  /// Prose (a sentence, not a number): the cell names a note below the table, so that the table
+  /// stays as narrow as its numbers.
+  bool prose = false;
 };
 
 std::string text_cell(const std::string& text) {
@@ -31,9 +34,10 @@ std::vector<Quantity> fixed_quantities() {
       {"strategy", [](const CertificateRecord& r) { return text_cell(r.strategy); }},
       {"horizon",
        [](const CertificateRecord& r) { return format_cell(as_optional(r.horizon), NumberKind::kInteger); }},
-      {"horizon_source", [](const CertificateRecord& r) { return text_cell(r.horizon_source); }},
+      {"horizon_source", [](const CertificateRecord& r) { return r.horizon_source; }, true},
       {"checks_passed",
-       [](const CertificateRecord& r) { return text_cell(r.checks_passed ? "true" : "false"); }}};
+       [](const CertificateRecord& r) { return text_cell(r.checks_passed ? "true" : "false"); }},
+      {"failed_checks", [](const CertificateRecord& r) { return r.failed_checks; }, true}};
 }
 
 // The fixed rows, then every constant some shown certificate has (in the file's column order), the
@@ -57,7 +61,7 @@ std::vector<Quantity> quantities(const std::vector<CertificateRecord>& all,
                                                            }});
   }
   if (any([](const CertificateRecord* r) { return !r->error.empty(); }))
-    out.push_back({"error", [](const CertificateRecord& r) { return text_cell(r.error); }});
+    out.push_back({"error", [](const CertificateRecord& r) { return r.error; }, true});
   if (any([](const CertificateRecord* r) { return std::isfinite(r->offline_time_s); }))
     timings.push_back({"offline_time_s", [](const CertificateRecord& r) {
                          return format_cell(as_optional(r.offline_time_s), NumberKind::kTime);
@@ -92,13 +96,28 @@ std::string certificates_section(const ReportContext& c, const std::string& syst
   std::vector<MarkdownColumn> columns{{"quantity"}};
   for (const auto& t : terminals) columns.push_back({markdown_code(t), Align::kRight, kTimeWidth});
   MarkdownTable table(columns);
+  std::string notes;
+  int note_count = 0;
   for (const auto& q : quantities(*c.in.certificates, shown)) {
     std::vector<std::string> row{markdown_code(q.name)};
-    for (const auto* r : shown) row.push_back(q.cell(*r));
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      std::string cell = q.cell(*shown[k]);
+      if (q.prose && cell.empty()) cell = std::string(kNotAvailable);
+      if (q.prose && cell != kNotAvailable) {
+        ++note_count;
+        notes += fmt::format("{}. {} {}: {}\n", note_count, markdown_code(terminals[k]),
+                             markdown_code(q.name), markdown_escape(cell));
+        cell = fmt::format("note {}", note_count);
+      }
+      row.push_back(std::move(cell));
+    }
     table.add_row(std::move(row));
   }
-  return out + table.render() + "\nConstants with " + std::to_string(kValueDigits) +
-         " significant digits; the `_s` rows are offline times in seconds.\n\n";
+  out += table.render() + "\nConstants with " + std::to_string(kValueDigits) +
+         " significant digits; the `_s` rows are offline times in seconds. `checks_passed` is false when a "
+         "self-check failed or the theoretical horizon bound does not apply (docs/theory.md §8.3).\n\n";
+  if (!notes.empty()) out += "Notes:\n\n" + notes + "\n";
+  return out;
 }
 
 namespace {

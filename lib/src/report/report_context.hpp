@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "report/report_horizons.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/report/environment.hpp"
@@ -43,7 +44,8 @@ struct ReportInputs {
   std::optional<SuiteSpec> suite;
   std::optional<std::string> suite_text;
   std::string suite_problem;
-  std::map<SystemTerminal, HorizonRecord> horizons;
+  std::vector<HorizonRecord> horizon_records;     ///< horizons.csv
+  std::map<HorizonKey, HorizonSummary> horizons;  ///< its "converges" rows per terminal and profile
   std::optional<std::vector<CertificateRecord>> certificates;
   std::optional<CsvTable> quadratic_parts;
   std::optional<std::string> notes_text;
@@ -52,6 +54,9 @@ struct ReportInputs {
   /// Labels in suite order (empty without a suite).
   [[nodiscard]] std::vector<std::string> system_labels() const;
   [[nodiscard]] std::vector<std::string> terminal_labels() const;
+  /// The summary of (system, terminal, profile), or nullptr.
+  [[nodiscard]] const HorizonSummary* horizon(const std::string& system, const std::string& terminal,
+                                              const std::string& profile) const;
   /// The certificate of (system, terminal), or nullptr.
   [[nodiscard]] const CertificateRecord* certificate(const std::string& system,
                                                      const std::string& terminal) const;

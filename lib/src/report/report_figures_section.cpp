@@ -68,10 +68,9 @@ std::string min_horizon_plot(ReportContext& c, const std::string& system, const 
   std::vector<MinHorizonEntry> entries;
   std::set<std::string> seen;
   for (const auto& g : groups) {
-    const auto h = c.in.horizons.find({system, g.terminal});
-    if (h == c.in.horizons.end() || !seen.insert(g.terminal).second) continue;
-    entries.push_back({g.terminal, as_optional(h->second.theoretical_horizon),
-                       as_optional(h->second.empirical_min_horizon)});
+    const HorizonSummary* h = c.in.horizon(system, g.terminal, g.profile);
+    if (h == nullptr || !seen.insert(g.terminal).second) continue;
+    entries.push_back({g.terminal, as_optional(h->theoretical), as_optional(h->empirical)});
   }
   if (entries.empty()) return {};
   return c.plot(min_horizon_figure("min-horizon_" + system, system, entries),

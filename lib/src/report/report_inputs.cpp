@@ -44,6 +44,12 @@ std::vector<std::string> ReportInputs::terminal_labels() const {
   return out;
 }
 
+const HorizonSummary* ReportInputs::horizon(const std::string& system, const std::string& terminal,
+                                            const std::string& profile) const {
+  const auto it = horizons.find({system, terminal, profile});
+  return it == horizons.end() ? nullptr : &it->second;
+}
+
 const CertificateRecord* ReportInputs::certificate(const std::string& system,
                                                    const std::string& terminal) const {
   if (!certificates) return nullptr;
@@ -102,8 +108,8 @@ void load_suite(ReportContext& c) {
 
 void load_tables(ReportContext& c) {
   if (fs::exists(c.dir / "horizons.csv")) {
-    for (auto& h : read_horizon_records(read_csv_file((c.dir / "horizons.csv").string())))
-      c.in.horizons.emplace(SystemTerminal{h.system, h.terminal}, std::move(h));
+    c.in.horizon_records = read_horizon_records(read_csv_file((c.dir / "horizons.csv").string()));
+    c.in.horizons = summarize_horizons(c.in.horizon_records);
   } else {
     c.note("horizons.csv not found: theoretical and empirical horizons are not available.");
   }

@@ -13,16 +13,16 @@ namespace {
 
 bool is_converged(const ResultRecord* r) { return r->status == ScenarioStatus::kConverged; }
 
-std::vector<MarkdownColumn> strategy_columns(bool with_profile, std::optional<int> n_star) {
+std::vector<MarkdownColumn> strategy_columns(bool with_profile, const std::optional<Comparison>& cmp) {
   std::vector<MarkdownColumn> columns{{"terminal"}, {"strategy"}};
   if (with_profile) columns.push_back({"solver profile"});
-  const std::string ratio_header = n_star ? fmt::format("cost ratio (N = {})", *n_star) : "cost ratio";
+  const std::string ratio_header = cmp ? fmt::format("cost ratio (N = {})", cmp->horizon) : "cost ratio";
+  const std::string converged_header = cmp ? fmt::format("converged (N = {})", cmp->horizon) : "converged";
   for (const auto& col : std::vector<MarkdownColumn>{{"theoretical N", Align::kRight},
                                                      {"empirical N", Align::kRight},
-                                                     {"raw N", Align::kRight},
                                                      {"conservatism", Align::kRight},
                                                      {ratio_header, Align::kRight},
-                                                     {"converged", Align::kRight},
+                                                     {converged_header, Align::kRight},
                                                      {"solve median (ms)", Align::kRight, kTimeWidth},
                                                      {"solve p95 (ms)", Align::kRight, kTimeWidth}}) {
     columns.push_back(col);
@@ -30,52 +30,94 @@ std::vector<MarkdownColumn> strategy_columns(bool with_profile, std::optional<in
   return columns;
 }
 
-std::vector<std::string> strategy_row(const Group& g, const HorizonRecord* h, bool with_profile,
-                                      std::optional<int> n_star) {
+// The cost-ratio cell: the median over the compared initial states, "(k/n)" when they are a subset.
+std::string compared_ratio_cell(const Group& g, const Comparison& cmp) {
+  std::vector<double> ratios;
+  std::size_t tested = 0, converged = 0;
+  for (const ResultRecord* r : g.rows) {
+    if (r->horizon != cmp.horizon) continue;
+    ++tested;
+    if (!is_converged(r)) continue;
+    ++converged;
+    if (cmp.initial_states.count(r->x0_index) > 0) ratios.push_back(r->cost_ratio);
+  }
+  if (tested == 0) return "not run";
+  if (converged == 0) return fmt::format("none of {}", tested);
+  std::string cell = format_cell(as_optional(median(ratios)), NumberKind::kRatio);
+  if (ratios.size() < tested) cell += fmt::format(" ({}/{})", ratios.size(), tested);
+  return cell;
+}
+
+std::vector<std::string> strategy_row(const Group& g, const HorizonSummary* h, bool with_profile,
+                                      const std::optional<Comparison>& cmp) {
   std::vector<std::string> row{markdown_code(g.terminal), code_or_na(g.strategy)};
   if (with_profile) row.push_back(code_or_na(g.profile));
-  row.push_back(format_cell(h ? as_optional(h->theoretical_horizon) : std::nullopt, NumberKind::kInteger));
-  row.push_back(format_cell(h ? as_optional(h->empirical_min_horizon) : std::nullopt, NumberKind::kInteger));
-  row.push_back(format_cell(h ? as_optional(h->raw_min_horizon) : std::nullopt, NumberKind::kInteger));
+  row.push_back(format_cell(h ? as_optional(h->theoretical) : std::nullopt, NumberKind::kInteger));
+  row.push_back(h && !h->cell.empty() ? h->cell : "n/a");
   row.push_back(format_cell(h ? as_optional(h->conservatism) : std::nullopt, NumberKind::kRatio));
-  std::vector<double> ratios, medians, p95s;
-  std::size_t converged = 0;
+  row.push_back(cmp && !g.rows.empty() ? compared_ratio_cell(g, *cmp) : "n/a");
+  std::vector<double> medians, p95s;
+  std::size_t converged = 0, total = 0;
   for (const ResultRecord* r : g.rows) {
-    if (n_star && r->horizon == *n_star) ratios.push_back(r->cost_ratio);
     medians.push_back(r->solve_time_median_s * 1e3);
     p95s.push_back(r->solve_time_p95_s * 1e3);
+    if (cmp && r->horizon != cmp->horizon) continue;
+    ++total;
     converged += is_converged(r) ? 1 : 0;
   }
-  row.push_back(format_cell(as_optional(median(ratios)), NumberKind::kRatio));
-  row.push_back(fmt::format("{}/{}", converged, g.rows.size()));
+  row.push_back(fmt::format("{}/{}", converged, total));
   row.push_back(format_cell(as_optional(median(medians)), NumberKind::kTime));
   row.push_back(format_cell(as_optional(median(p95s)), NumberKind::kTime));
   return row;
 }
 
-std::string strategies_table(const ReportContext& c, const std::string& system,
-                             const std::vector<Group>& groups, bool with_profile, std::optional<int> n_star) {
-  MarkdownTable table(strategy_columns(with_profile, n_star));
+std::string empirical_n_note(const ReportContext& c, const std::string& system,
+                             const std::vector<Group>& groups) {
+  bool searched = false, non_monotone = false;
   for (const auto& g : groups) {
-    const auto h = c.in.horizons.find({system, g.terminal});
-    table.add_row(strategy_row(g, h == c.in.horizons.end() ? nullptr : &h->second, with_profile, n_star));
+    const HorizonSummary* h = c.in.horizon(system, g.terminal, g.profile);
+    if (h == nullptr) continue;
+    searched = searched || h->method == "search";
+    non_monotone = non_monotone || h->non_monotone > 0;
   }
+  std::string out = searched
+                        ? "Empirical N: the largest over the initial states of the smallest N that the "
+                          "minimal-horizon search found converging (horizons.csv); "
+                        : "Empirical N: the largest over the initial states of the smallest tested N from "
+                          "which every larger tested N converges; ";
+  out +=
+      "`≤ N`: the smallest tested horizon already converges, so the minimum may lie below; `> N`: some "
+      "initial state did not converge at any horizon up to N";
+  if (non_monotone) out += "; `†`: from some initial state a larger horizon failed again (not monotone in N)";
+  return out + ". Conservatism: theoretical / empirical. ";
+}
+
+std::string strategies_table(const ReportContext& c, const std::string& system,
+                             const std::vector<Group>& groups, bool with_profile,
+                             const std::optional<Comparison>& cmp) {
+  MarkdownTable table(strategy_columns(with_profile, cmp));
+  for (const auto& g : groups)
+    table.add_row(strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, cmp));
   std::string out = "### Strategies\n\n" + table.render() + "\n";
-  if (n_star) {
+  if (cmp && cmp->everything_converged) {
     out += fmt::format(
         "Cost ratio: median over initial states of closed-loop cost / V_inf at N = {}, the largest tested "
         "horizon at which every terminal converged from every initial state. ",
-        *n_star);
+        cmp->horizon);
+  } else if (cmp) {
+    out += fmt::format(
+        "Cost ratio at N = {}: no tested horizon has every terminal converging from every initial state, so "
+        "the ratios are medians over the {} initial state{} from which every terminal that converged at all "
+        "at N = {} converged (`(k/n)`: k of the n initial states tested); `none of n`: the terminal "
+        "converged from none. ",
+        cmp->horizon, cmp->initial_states.size(), cmp->initial_states.size() == 1 ? "" : "s", cmp->horizon);
   } else {
     out +=
-        "Cost ratio: not compared, because no tested horizon has every terminal converging from every "
-        "initial state (see the plot for the ratio at each horizon). ";
+        "Cost ratio: not compared, because no tested horizon has a converged initial state common to the "
+        "terminals (see the table below for the ratio at each horizon). ";
   }
-  return out +
-         "Empirical N: smallest tested N from which every larger tested N converges from every initial "
-         "state; "
-         "raw N: smallest tested N that converges from every initial state; conservatism: theoretical / "
-         "empirical. Solve times: median over the row's scenarios of each scenario's per-step median and "
+  return out + empirical_n_note(c, system, groups) +
+         "Solve times: median over the terminal's grid scenarios of each scenario's per-step median and "
          "95th percentile.\n\n";
 }
 
@@ -137,6 +179,29 @@ std::string horizon_match_table(const HorizonMatch& m) {
   return table.render();
 }
 
+// The searches' answer to a horizon match: per terminal, the smallest N that is at least as good as
+// the reference from every initial state.
+std::string searched_match_table(const ReportContext& c, const std::string& system,
+                                 const HorizonMatchSpec& spec, const std::vector<Group>& groups) {
+  const auto summaries = summarize_horizons(c.in.horizon_records,
+                                            fmt::format("matches {} at N = {}", spec.terminal, spec.horizon));
+  MarkdownTable table(
+      {{"terminal"}, {"smallest N (search)", Align::kRight}, {"closed loops", Align::kRight}});
+  const std::string profile = first_profile(groups);
+  std::size_t rows = 0;
+  for (const auto& label : spec.terminals) {
+    const auto it = summaries.find({system, label, profile});
+    if (it == summaries.end()) continue;
+    table.add_row({markdown_code(label), it->second.cell, fmt::format("{}", it->second.closed_loops)});
+    ++rows;
+  }
+  if (rows == 0) return {};
+  return "Searched: the smallest N from which the terminal converges with a cost ratio no larger than the "
+         "reference's from every initial state (the largest over the initial states of each one's smallest "
+         "N; `> N`: not reached up to N; `†`: not monotone in N).\n\n" +
+         table.render() + "\n";
+}
+
 std::string horizon_match_section(const ReportContext& c, const std::string& system,
                                   const std::vector<Group>& groups) {
   if (!c.in.suite) return {};
@@ -154,7 +219,8 @@ std::string horizon_match_section(const ReportContext& c, const std::string& sys
         "converges from every initial state with a cost ratio no larger than the reference's at the same "
         "initial state; `from N on`: every larger tested horizon matches too.\n\n",
         format_cell(m.worst, NumberKind::kValue), m.ratio.size());
-    out += horizon_match_table(m) + "\n";
+    out += searched_match_table(c, system, spec, groups);
+    out += "On the grid:\n\n" + horizon_match_table(m) + "\n";
   }
   if (out.empty()) return {};
   return "### Horizon needed to match a reference closed loop\n\n" + out;
@@ -227,18 +293,40 @@ std::vector<const ResultRecord*> failures_of(const ReportContext& c, const std::
   return failures;
 }
 
+// What the searches' failed closed loops amount to (they are part of how a search works: each
+// failure below the found N is what makes it the minimum).
+std::string search_failures_line(const std::vector<Group>& groups) {
+  std::size_t failed = 0, total = 0;
+  for (const auto& g : groups) {
+    for (const ResultRecord* r : g.search_rows) {
+      ++total;
+      failed += is_converged(r) ? 0 : 1;
+    }
+  }
+  if (total == 0) return {};
+  return fmt::format(
+      "The minimal-horizon searches ran {} further closed loop{}, {} of which did not converge (rows with "
+      "origin `search` in results.csv, each with its message).\n\n",
+      total, total == 1 ? "" : "s", failed);
+}
+
 std::string failures_section(const ReportContext& c, const std::vector<Group>& groups, bool with_profile) {
   std::string out = "### Failures\n\n";
   const std::vector<const ResultRecord*> failures = failures_of(c, groups);
   if (failures.empty()) {
     const bool any =
         std::any_of(groups.begin(), groups.end(), [](const Group& g) { return !g.rows.empty(); });
-    return out + (any ? "None: every scenario converged.\n\n" : "No scenarios for this system.\n\n");
+    return out +
+           (any ? "None: every grid scenario converged.\n\n" : "No grid scenarios for this system.\n\n") +
+           search_failures_line(groups);
   }
   std::vector<MarkdownColumn> columns{{"scenario"}, {"terminal"}};
   if (with_profile) columns.push_back({"solver profile"});
-  for (const auto& col :
-       std::vector<MarkdownColumn>{{"N", Align::kRight}, {"x0", Align::kRight}, {"status"}, {"message"}}) {
+  for (const auto& col : std::vector<MarkdownColumn>{{"N", Align::kRight},
+                                                     {"x0", Align::kRight},
+                                                     {"status"},
+                                                     {"steps run", Align::kRight},
+                                                     {"message"}}) {
     columns.push_back(col);
   }
   MarkdownTable table(columns);
@@ -248,13 +336,14 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
     row.push_back(fmt::format("{}", r->horizon));
     row.push_back(fmt::format("{}", r->x0_index));
     row.push_back(markdown_code(to_string(r->status)));
+    row.push_back(fmt::format("{}/{}", r->steps_run, r->steps));
     row.push_back(markdown_escape(r->message));
     table.add_row(std::move(row));
   }
   return out +
-         fmt::format("{} scenario{} did not converge:\n\n", failures.size(),
+         fmt::format("{} grid scenario{} did not converge:\n\n", failures.size(),
                      failures.size() == 1 ? "" : "s") +
-         table.render() + "\n";
+         table.render() + "\n" + search_failures_line(groups);
 }
 
 }  // namespace
@@ -268,9 +357,10 @@ std::string system_section(ReportContext& c, const std::string& system) {
     if (!g.rows.empty()) profiles.insert(g.profile);
   }
   const bool with_profile = profiles.size() > 1;
-  const std::optional<int> n_star = comparison_horizon(groups, horizons);
+  const std::optional<Comparison> cmp = comparison_horizon(groups, horizons);
+  const std::optional<int> n_star = cmp ? std::optional<int>(cmp->horizon) : std::nullopt;
   std::string out = fmt::format("## System {}\n\n", markdown_code(system));
-  out += strategies_table(c, system, groups, with_profile, n_star);
+  out += strategies_table(c, system, groups, with_profile, cmp);
   out += ratio_by_horizon_section(groups, horizons, with_profile);
   out += horizon_match_section(c, system, groups);
   out += performance_bound_section(c, system, groups);

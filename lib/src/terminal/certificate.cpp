@@ -26,4 +26,12 @@ bool Certificate::checks_passed() const {
   return std::all_of(checks.begin(), checks.end(), [](const SelfCheck& c) { return c.passed; });
 }
 
+std::vector<std::string> Certificate::failed_checks() const {
+  std::vector<std::string> names;
+  for (const auto& c : checks) {
+    if (!c.passed) names.push_back(c.name);
+  }
+  return names;
+}
+
 }  // namespace tcbench

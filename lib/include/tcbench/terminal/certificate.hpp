@@ -36,7 +36,10 @@ struct Certificate {
 
   void set(const std::string& name, double value, std::string how = {});
   [[nodiscard]] std::optional<double> get(const std::string& name) const;
+  /// Every check passed (add_common_checks makes "the horizon bound applies" one of them).
   [[nodiscard]] bool checks_passed() const;
+  /// The names of the failed checks, in order.
+  [[nodiscard]] std::vector<std::string> failed_checks() const;
 };
 
 }  // namespace tcbench

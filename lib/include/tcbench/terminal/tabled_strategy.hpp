@@ -18,6 +18,7 @@
 
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/option_table.hpp"
+#include "tcbench/terminal/state_box_check.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
 namespace tcbench {
@@ -33,8 +34,12 @@ class TabledStrategy final : public Strategy {
   static const OptionTable<Fields>& option_table() { return option_table_of(std::type_identity<Fields>{}); }
   [[nodiscard]] std::string name() const override { return option_table().strategy(); }
   [[nodiscard]] const Options& options() const { return options_; }
+  /// The strategy's own training and certificate, then the checks every strategy gets
+  /// (add_common_checks: the bound applies, V_f on the whole state box).
   [[nodiscard]] TrainedTerminal train(const Problem& problem) const override {
-    return train_terminal(problem, options_);
+    TrainedTerminal trained = train_terminal(problem, options_);
+    add_common_checks(problem, trained);
+    return trained;
   }
 
   /// Declared options (name, default, meaning), for the registry and `tcbench list`.

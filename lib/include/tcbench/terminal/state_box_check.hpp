@@ -1,0 +1,25 @@
+#pragma once
+/// \file terminal/state_box_check.hpp
+/// The checks every trained terminal cost gets beyond its own (docs/theory.md §8.3): whether its
+/// theoretical horizon bound applied at all, and how V_f behaves on the whole state box X rather than
+/// only on the region Omega it was fitted or certified on. A learned V_f that is fine on Omega can be
+/// unbounded below on X, and the optimiser then drives x_N there; that is what these numbers expose.
+
+#include "tcbench/problem.hpp"
+#include "tcbench/terminal/strategy.hpp"
+
+namespace tcbench {
+
+/// Samples drawn uniformly from X for the state-box check, from a fixed seed (the same on every run).
+inline constexpr int kStateBoxSamples = 2000;
+
+/// Adds to `trained.certificate`:
+/// - the check "horizon_bound_applies", failed when the certificate has no theoretical horizon (its
+///   horizon_source says why: c >= 1, c_lqr >= 1, ...);
+/// - the constants "x_box_vf_min" (min of V_f over the samples of X) and "x_box_below_stage_fraction"
+///   (the fraction of those samples with V_f(x) < l(x, 0), the lower envelope every value function of
+///   this stage cost lies above), and the check "vf_nonnegative_on_x" (V_f >= 0 at every sample).
+/// An unbounded X (an infinite bound) is not sampled; the check then says so and passes.
+void add_common_checks(const Problem& problem, TrainedTerminal& trained);
+
+}  // namespace tcbench
