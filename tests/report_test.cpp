@@ -219,10 +219,13 @@ TEST(Plots, MissingGnuplotIsSkippedNotThrown) {
 TEST(Plots, DataFileHasOneBlockPerSeriesAndGaps) {
   TempDir dir("plots_data");
   const Gnuplot g("/nonexistent/bin/gnuplot");
+  // The cost-ratio figure plots ratio - 1 (on a log axis): 2 -> 1, 1.5 -> 0.5; a ratio of exactly 1
+  // has no place on it and is a gap too.
   Figure f = cost_ratio_figure("gaps", "x",
-                               {{"a", {1, 2, 3, 4}, {1.0, std::nan(""), std::nan(""), 0.5}},
-                                {"b", {1, 2}, {2.0, 3.0}},
+                               {{"a", {1, 2, 3, 4}, {2.0, std::nan(""), 1.0, 1.5}},
+                                {"b", {1, 2}, {3.0, 4.0}},
                                 {"nothing", {1}, {std::nan("")}}});
+  EXPECT_TRUE(f.panels.at(0).log_y);
   (void)g.render(f, dir.path().string());
   const std::string data = read_file(dir.path() / "gaps.dat");
   EXPECT_EQ(data,

@@ -69,8 +69,13 @@ bool wants_log_scale(const std::vector<Series>& series) {
 
 Figure cost_ratio_figure(const std::string& name, const std::string& system,
                          std::vector<Series> per_terminal) {
-  Panel p = axes("horizon N", "closed-loop cost / V_inf", PlotStyle::kLinesPoints);
-  p.log_y = wants_log_scale(per_terminal);
+  // Every strategy with a terminal cost sits within 1e-5..1e-2 of 1: on a linear axis of the ratio
+  // they are one line. The excess ratio - 1 on a log axis shows the differences the tables report.
+  Panel p = axes("horizon N", "closed-loop cost / V_inf - 1", PlotStyle::kLinesPoints);
+  for (auto& s : per_terminal) {
+    for (double& y : s.y) y = y - 1.0 > 0.0 ? y - 1.0 : std::numeric_limits<double>::quiet_NaN();
+  }
+  p.log_y = true;
   p.series = std::move(per_terminal);
   return single_panel(
       name, fmt::format("{}: cost ratio against horizon (median over initial states)", system), std::move(p));

@@ -98,15 +98,20 @@ std::string panel_settings(const Figure& figure, const Panel& p) {
   std::string title = p.title;
   if (figure.panels.size() == 1 && !figure.title.empty()) title = figure.title;
   std::string script = fmt::format("set title {}\n", gp_string(title));
-  script += fmt::format("set xlabel {}\nset ylabel {}\n", gp_string(p.xlabel), gp_string(p.ylabel));
+  // On a category axis the names say what the axis is, and a title there collides with rotated
+  // tick labels and a key below: it is left out.
+  script += p.x_categories.empty() ? fmt::format("set xlabel {}\n", gp_string(p.xlabel)) : "unset xlabel\n";
+  script += fmt::format("set ylabel {}\n", gp_string(p.ylabel));
   script += p.log_y ? "set logscale y\n" : "unset logscale y\n";
   // A little room above and below, so that lines along the extremes do not hide in the border.
   script += p.x_categories.empty() ? "set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
                                    : "set offsets 0, 0, graph 0.05, graph 0.05\n";
   if (!p.key) {
     script += "unset key\n";
-  } else if (p.key_place == Panel::KeyPlace::kBelow) {
-    script += "set key below horizontal box\n";
+  } else if (p.key_place == Panel::KeyPlace::kBelow || !p.x_categories.empty()) {
+    // Category names run long: the key goes beside the plot, never under the tick labels.
+    script += p.x_categories.empty() ? "set key below horizontal box\n"
+                                     : "set key outside right top vertical box\n";
   } else {
     script += "set key top right vertical box\n";
   }
@@ -116,7 +121,8 @@ std::string panel_settings(const Figure& figure, const Panel& p) {
     if (i > 0) tics += ", ";
     tics += fmt::format("{} {}", gp_string(p.x_categories[i]), i);
   }
-  script += fmt::format("set xtics ({})\n", tics);
+  // Rotated, so that neighbouring names (avi-seed2, avi-seed3, ...) do not run together.
+  script += fmt::format("set xtics rotate by -35 left ({})\n", tics);
   return script +
          fmt::format("set xrange [-0.5:{}]\n", gp_number(static_cast<double>(p.x_categories.size()) - 0.5));
 }

@@ -48,20 +48,28 @@ std::string cost_ratio_plot(ReportContext& c, const std::string& system, const s
     if (g.rows.empty()) continue;
     Series s;
     s.title = group_label(g, with_profile);
+    bool subset = false;  // some plotted point is a median over fewer initial states than were run
     for (const int n : horizons) {
       std::vector<double> ratios;
+      std::size_t run = 0;
       for (const ResultRecord* r : g.rows) {
-        if (r->horizon == n && r->status == ScenarioStatus::kConverged) ratios.push_back(r->cost_ratio);
+        if (r->horizon != n) continue;
+        ++run;
+        if (r->status == ScenarioStatus::kConverged) ratios.push_back(r->cost_ratio);
       }
+      subset = subset || (!ratios.empty() && ratios.size() < run);
       s.x.push_back(n);
       s.y.push_back(median(ratios));
     }
+    if (subset) s.title += " *";
     series.push_back(std::move(s));
   }
   if (series.empty()) return {};
   return c.plot(cost_ratio_figure("cost-ratio_" + system, system, std::move(series)),
                 fmt::format("{}: cost ratio against horizon", system)) +
-         "Median over the converged initial states at each horizon.\n\n";
+         "Closed-loop cost / V_inf − 1 on a log axis, median over the converged initial states at each "
+         "horizon; `*` in the legend: at some horizon the curve covers only a subset of the initial states "
+         "(the table above says which).\n\n";
 }
 
 std::string min_horizon_plot(ReportContext& c, const std::string& system, const std::vector<Group>& groups) {

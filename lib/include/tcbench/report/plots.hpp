@@ -88,8 +88,6 @@ std::string plot_file_stem(const std::string& name);
 
 // --- Figures of the report -------------------------------------------------------------------
 
-/// Cost ratio (closed-loop cost / V_inf) against horizon N, one series per terminal, as computed
-/// by the caller (the report: median over initial states). Log y axis when wants_log_scale.
 Figure cost_ratio_figure(const std::string& name, const std::string& system,
                          std::vector<Series> per_terminal);
 
