@@ -1,0 +1,131 @@
+#pragma once
+// Private: Ipopt's primal-dual interior-point algorithm (Wächter & Biegler 2006) for
+//
+//   min f(z)  s.t.  g(z) = 0,  lower <= z <= upper   (infinite bounds allowed),
+//
+// on an OcpStructure, which evaluates f, g and their derivatives and solves the condensed Newton systems.
+// What it implements, with Ipopt's default constants:
+//   - gradient-based objective scaling s_f at the starting point, bounds relaxed by the caller;
+//   - starting point pushed into the interior (bound_push/bound_frac), cold bound multipliers 1 and
+//     least-squares equality multipliers, warm multipliers pushed to >= mult_bound_push;
+//   - monotone barrier update mu <- max(tol/11, min(0.2 mu, mu^1.5)) while the barrier error <= 10 mu;
+//   - Newton step on the barrier subproblem with the bound multipliers eliminated (Sigma = Z/S), inertia
+//     correction by delta_w (first 1e-4, then x8 / x100, shrinking x1/3 between iterations);
+//   - fraction to the boundary tau = max(0.99, 1 - mu), separate primal and bound-dual step sizes, the
+//     equality multipliers moving with the primal step size, kappa_sigma safeguard of the bound multipliers;
+//   - filter line search (filter_acceptor.hpp) with second-order corrections, tiny-step detection and
+//     Ipopt's soft restoration phase as the fallback; there is no full restoration phase: when it would
+//     be needed the solve ends with kRestorationFailed (or kAcceptable at an acceptable point);
+//   - termination on the scaled NLP error (s_d, s_c) <= tol together with Ipopt's absolute tests on the
+//     unscaled problem, 15 consecutive acceptable iterations, max_iter, max_cpu_time, diverging iterates.
+// All workspace is sized by resize(); solve() allocates nothing.
+
+#include <vector>
+
+#include "ocp/filter_acceptor.hpp"
+#include "ocp/ocp_structure.hpp"
+#include "tcbench/ocp/ocp_solver.hpp"
+#include "tcbench/ocp/riccati_solver.hpp"
+
+namespace tcbench::detail {
+
+struct InteriorPointSettings {
+  double tol = 1e-8;
+  double acceptable_tol = 1e-6;
+  int max_iter = 3000;
+  double max_cpu_time = 1e6;
+  double mu_init = 0.1;
+  double bound_push = 1e-2;       ///< relative push of the primal start away from the bounds
+  double bound_frac = 1e-2;       ///< at most this fraction of the bound interval
+  double mult_bound_push = 1e-6;  ///< warm start: bound multipliers at least this
+  int max_soc = 4;
+  double scaling_max_gradient = 100.0;
+};
+
+/// Errors of an iterate, in the scaled problem unless named otherwise.
+struct KktErrors {
+  double dual = 0.0;        ///< ||grad L||_inf
+  double primal = 0.0;      ///< ||g||_inf
+  double theta = 0.0;       ///< ||g||_1, the filter's constraint violation
+  double compl_mu = 0.0;    ///< max |s z - mu|
+  double compl_zero = 0.0;  ///< max |s z|
+  double s_d = 1.0;
+  double s_c = 1.0;
+  [[nodiscard]] double nlp_error() const;
+  [[nodiscard]] double barrier_error() const;
+};
+
+class InteriorPoint {
+ public:
+  void resize(int n, int m, int max_iter);
+
+  /// Solves from `point` (with warm_start: its multipliers too, unscaled, Ipopt's signs) and leaves the
+  /// final iterate there, unscaled. `objective` is the unscaled objective at it. Never throws.
+  SolveStatus solve(OcpStructure& nlp, const Vector& lower, const Vector& upper, bool warm_start,
+                    const InteriorPointSettings& settings, PrimalDual& point, double& objective,
+                    RiccatiSolveStats& stats);
+
+ private:
+  enum class StepOutcome { kAccepted, kFailed };
+
+  SolveStatus run();
+  [[nodiscard]] bool set_bounds(const Vector& lower, const Vector& upper);
+  [[nodiscard]] bool initialize(const PrimalDual& start, bool warm_start);
+  void push_into_bounds(double push, double frac);
+  void initial_multipliers(const PrimalDual& start, bool warm_start);
+  [[nodiscard]] KktErrors errors(double mu);
+  [[nodiscard]] bool current_is_acceptable(const KktErrors& e) const;
+  [[nodiscard]] bool check_convergence(SolveStatus& status);
+  [[nodiscard]] bool update_barrier();
+  [[nodiscard]] bool compute_direction();
+  void bound_multiplier_steps(const Vector& dz, Vector& dzl, Vector& dzu) const;
+  [[nodiscard]] double primal_fraction_to_boundary(const Vector& dz) const;
+  [[nodiscard]] double dual_fraction_to_boundary(const Vector& dzl, const Vector& dzu) const;
+  [[nodiscard]] double barrier_value(const Vector& z, double scaled_objective) const;
+  [[nodiscard]] bool evaluate_trial(double alpha, const Vector& dz);
+  [[nodiscard]] StepOutcome line_search(SolveStatus& failure);
+  [[nodiscard]] bool backtrack(double& alpha_primal, double& alpha_test);
+  [[nodiscard]] bool second_order_correction(double alpha_max, double& alpha_soc);
+  [[nodiscard]] bool soft_restoration_step(bool& satisfies_filter);
+  [[nodiscard]] bool tiny_step() const;
+  void accept_trial(double alpha_primal, double alpha_dual);
+  void finish(PrimalDual& point, double& objective);
+
+  OcpStructure* nlp_ = nullptr;
+  const InteriorPointSettings* set_ = nullptr;
+  RiccatiSolveStats* stats_ = nullptr;
+  FilterAcceptor filter_;
+  int n_ = 0, m_ = 0;
+
+  // Bounds (relaxed by the caller) and the indices that have them.
+  Vector lo_, hi_;
+  std::vector<int> lower_idx_, upper_idx_;
+  std::vector<char> has_lo_, has_hi_;
+
+  // Current iterate (multipliers of the scaled problem) and its function values.
+  Vector z_, zl_, zu_, lam_;
+  Vector g_, grad_, jtl_, grad_lag_;
+  double obj_ = 0.0;  // scaled
+  double sf_ = 1.0;   // objective scaling
+
+  // Newton direction (and a second-order correction, swapped in when it is taken).
+  Vector sigma_, bgrad_, dz_, dzl_, dzu_, lam_plus_;
+  Vector dz_soc_, dzl_soc_, dzu_soc_, lam_soc_, g_soc_;
+
+  // Trial point.
+  Vector z_trial_, g_trial_, grad_trial_;
+  double obj_trial_ = 0.0, theta_trial_ = 0.0, phi_trial_ = 0.0;
+
+  double mu_ = 0.1, tau_ = 0.99;
+  double delta_w_last_ = 0.0;
+  double cpu_start_ = 0.0;
+  int iter_ = 0;
+  int acceptable_counter_ = 0;
+  bool tiny_step_flag_ = false;
+  bool tiny_step_last_ = false;
+  bool in_soft_restoration_ = false;
+  int soft_restoration_count_ = 0;
+  KktErrors err_;
+};
+
+}  // namespace tcbench::detail

@@ -1,0 +1,160 @@
+// Problem (7) evaluated stage by stage for the interior-point method (ocp/ocp_structure.hpp): function
+// values, derivatives written straight into the Riccati recursion's stage storage, and the KKT solves.
+#include "ocp/ocp_structure.hpp"
+
+#include "ocp/riccati_kkt.hpp"
+
+namespace tcbench::detail {
+namespace {
+
+template <int NX, int NU>
+class StagedOcp final : public OcpStructure {
+  using Kkt = RiccatiKkt<NX, NU>;
+  using MatX = typename Kkt::MatX;
+  using MatU = typename Kkt::MatU;
+  using VecX = typename Kkt::VecX;
+  using VecU = typename Kkt::VecU;
+
+ public:
+  explicit StagedOcp(const StageLayout& layout)
+      : lay_(layout),
+        kkt_(layout),
+        Q_(layout.nx, layout.nx),
+        R_(layout.nu, layout.nu),
+        P_terminal_(layout.nx, layout.nx),
+        x0_(layout.nx),
+        fx_(layout.nx),
+        tx_(layout.nx),
+        tu_(layout.nu) {}
+
+  [[nodiscard]] int num_variables() const override { return lay_.horizon * lay_.nb(); }
+  [[nodiscard]] int num_constraints() const override { return lay_.horizon * lay_.nx; }
+
+  void bind(const Problem& problem, const TerminalCost& terminal, const VectorView& x0) override {
+    system_ = problem.system.get();
+    terminal_ = &terminal;
+    Q_ = problem.cost.Q();
+    R_ = problem.cost.R();
+    x0_ = x0;
+    // QuadraticTerminalCost::value builds an Eigen temporary (it allocates); evaluate x'Px here instead.
+    const auto* quadratic = dynamic_cast<const QuadraticTerminalCost*>(&terminal);
+    quadratic_terminal_ = quadratic != nullptr;
+    if (quadratic_terminal_) P_terminal_ = quadratic->P();
+  }
+
+  bool values(const Vector& z, Vector& g, double& objective) override {
+    double total = 0.0;
+    for (int k = 0; k < lay_.horizon; ++k) {
+      const auto x = state(z, k);
+      const auto u = input(z, k);
+      system_->step(x, u, fx_);
+      g.template segment<NX>(lay_.g_index(k), lay_.nx) = fx_ - state(z, k + 1);
+      total += stage_cost(x, u);
+    }
+    objective = total + terminal_value(state(z, lay_.horizon));
+    return std::isfinite(objective) && g.allFinite();
+  }
+
+  bool first_order(const Vector& z, Vector& g, double& objective, Vector& gradient) override {
+    double total = 0.0;
+    bool finite = true;
+    for (int k = 0; k < lay_.horizon; ++k) {
+      auto& s = kkt_.stage(k);
+      const auto x = state(z, k);
+      const auto u = input(z, k);
+      system_->linearize(x, u, fx_, s.A, s.B);
+      finite = finite && s.A.allFinite() && s.B.allFinite();
+      g.template segment<NX>(lay_.g_index(k), lay_.nx) = fx_ - state(z, k + 1);
+      total += stage_cost(x, u);
+      gradient.template segment<NU>(lay_.u_index(k), lay_.nu).noalias() = 2.0 * (R_ * u);
+      if (k > 0) gradient.template segment<NX>(lay_.x_index(k), lay_.nx).noalias() = 2.0 * (Q_ * x);
+    }
+    const auto xN = state(z, lay_.horizon);
+    objective = total + terminal_value(xN);
+    terminal_->gradient(xN, gradient.segment(lay_.x_index(lay_.horizon), lay_.nx));
+    return finite && std::isfinite(objective) && g.allFinite() && gradient.allFinite();
+  }
+
+  void jacobian_transpose_times(const Vector& y, Vector& out) const override {
+    const int N = lay_.horizon, nx = lay_.nx, nu = lay_.nu;
+    for (int k = 0; k < N; ++k) {
+      const auto& s = kkt_.stage(k);
+      const auto yk = y.template segment<NX>(lay_.g_index(k), nx);
+      out.template segment<NU>(lay_.u_index(k), nu).noalias() = s.B.transpose() * yk;
+      if (k > 0) {
+        auto ox = out.template segment<NX>(lay_.x_index(k), nx);
+        ox.noalias() = s.A.transpose() * yk;
+        ox -= y.template segment<NX>(lay_.g_index(k - 1), nx);
+      }
+    }
+    out.template segment<NX>(lay_.x_index(N), nx) = -y.template segment<NX>(lay_.g_index(N - 1), nx);
+  }
+
+  bool hessian(const Vector& z, const Vector& lambda, double objective_factor) override {
+    const int nx = lay_.nx, nu = lay_.nu;
+    bool finite = true;
+    for (int k = 0; k < lay_.horizon; ++k) {
+      auto& W = kkt_.stage(k).W;
+      const Eigen::Map<const VecX> lam(lambda.data() + lay_.g_index(k), nx);
+      system_->lambda_hessian(state(z, k), input(z, k), lam, W);
+      W.template block<NX, NX>(0, 0, nx, nx) += (2.0 * objective_factor) * Q_;
+      W.template block<NU, NU>(nx, nx, nu, nu) += (2.0 * objective_factor) * R_;
+      finite = finite && W.allFinite();
+    }
+    MatX& WN = kkt_.terminal_hessian();
+    terminal_->hessian(state(z, lay_.horizon), WN);
+    WN *= objective_factor;
+    return finite && WN.allFinite();
+  }
+
+  bool factor(const Vector& sigma, double delta_w, bool identity_hessian) override {
+    return kkt_.factor(sigma, delta_w, identity_hessian);
+  }
+
+  void solve(const Vector& gradient, const Vector& g, Vector& dz, Vector& lambda_plus) override {
+    kkt_.solve(gradient, g, dz, lambda_plus);
+  }
+
+ private:
+  // x_k (x_0 is data, not a variable) and u_k as fixed-size views into z.
+  Eigen::Map<const VecX> state(const Vector& z, int k) const {
+    return {k == 0 ? x0_.data() : z.data() + lay_.x_index(k), lay_.nx};
+  }
+  Eigen::Map<const VecU> input(const Vector& z, int k) const { return {z.data() + lay_.u_index(k), lay_.nu}; }
+
+  // x'Qx + u'Ru through fixed-size workspace (StageCost::value would allocate a temporary).
+  double stage_cost(const Eigen::Map<const VecX>& x, const Eigen::Map<const VecU>& u) {
+    tx_.noalias() = Q_ * x;
+    tu_.noalias() = R_ * u;
+    return x.dot(tx_) + u.dot(tu_);
+  }
+
+  double terminal_value(const Eigen::Map<const VecX>& x) {
+    if (!quadratic_terminal_) return terminal_->value(x);
+    tx_.noalias() = P_terminal_ * x;
+    return x.dot(tx_);
+  }
+
+  StageLayout lay_;
+  Kkt kkt_;
+  const System* system_ = nullptr;
+  const TerminalCost* terminal_ = nullptr;
+  bool quadratic_terminal_ = false;
+  MatX Q_;
+  MatU R_;
+  MatX P_terminal_;
+  VecX x0_, fx_, tx_;
+  VecU tu_;
+};
+
+}  // namespace
+
+std::unique_ptr<OcpStructure> make_ocp_structure(int nx, int nu, int horizon) {
+  const StageLayout layout{nx, nu, horizon};
+  if (nx == 4 && nu == 2) return std::make_unique<StagedOcp<4, 2>>(layout);
+  if (nx == 2 && nu == 1) return std::make_unique<StagedOcp<2, 1>>(layout);
+  if (nx == 1 && nu == 1) return std::make_unique<StagedOcp<1, 1>>(layout);
+  return std::make_unique<StagedOcp<Eigen::Dynamic, Eigen::Dynamic>>(layout);
+}
+
+}  // namespace tcbench::detail
