@@ -1,7 +1,8 @@
 // The Riccati recursion of the Riccati back end (lib/src/ocp/riccati_kkt.hpp, header-only and private to
-// the library, so included by path) against a dense solve of the same KKT system, on random stage data:
-// the step and the multipliers agree, and the recursion's Cholesky succeeds exactly when the dense KKT
-// matrix has the inertia (n, m, 0) that the interior-point method needs.
+// the library, so included by path) against a dense solve of the same KKT system [H J'; J -D], with D = 0
+// (Newton steps) and D > 0 (restoration phase), on random stage data: the step and the multipliers
+// agree, and the recursion's Cholesky succeeds exactly when the dense KKT matrix has the inertia (n, m, 0)
+// that the interior-point method needs.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -20,10 +21,11 @@ struct RandomKkt {
   StageLayout lay;
   std::vector<MatrixXd> A, B, W;  // W: (nx+nu)^2 per stage, then W_N (nx x nx)
   VectorXd sigma, grad, g;
+  VectorXd D;  // empty: D = 0
   double delta = 0.0;
 };
 
-RandomKkt random_kkt(int nx, int nu, int N, double shift, std::mt19937& rng) {
+RandomKkt random_kkt(int nx, int nu, int N, double shift, bool regularized, std::mt19937& rng) {
   std::normal_distribution<double> normal;
   auto random = [&](int r, int c) {
     return MatrixXd(MatrixXd::NullaryExpr(r, c, [&] { return normal(rng); }));
@@ -46,6 +48,7 @@ RandomKkt random_kkt(int nx, int nu, int N, double shift, std::mt19937& rng) {
   k.grad = random(n, 1);
   k.g = random(m, 1);
   k.delta = 0.01;
+  if (regularized) k.D = random(m, 1).cwiseAbs() + VectorXd::Constant(m, 0.01);
   return k;
 }
 
@@ -67,6 +70,7 @@ MatrixXd dense_kkt(const RandomKkt& k) {
   K.block(l.x_index(l.horizon), l.x_index(l.horizon), l.nx, l.nx) = k.W.back();
   K.topLeftCorner(n, n).diagonal() += k.sigma + VectorXd::Constant(n, k.delta);
   K.topRightCorner(n, m) = K.bottomLeftCorner(m, n).transpose();
+  if (k.D.size() > 0) K.bottomRightCorner(m, m).diagonal() = -k.D;
   return K;
 }
 
@@ -79,7 +83,7 @@ bool factor_and_solve(const RandomKkt& k, VectorXd& dz, VectorXd& lambda) {
     kkt.stage(s).W = k.W[static_cast<std::size_t>(s)];
   }
   kkt.terminal_hessian() = k.W.back();
-  if (!kkt.factor(k.sigma, k.delta, false)) return false;
+  if (!kkt.factor(k.sigma, k.delta, false, k.D.size() > 0 ? &k.D : nullptr)) return false;
   dz.resize(k.sigma.size());
   lambda.resize(k.g.size());
   kkt.solve(k.grad, k.g, dz, lambda);
@@ -87,12 +91,12 @@ bool factor_and_solve(const RandomKkt& k, VectorXd& dz, VectorXd& lambda) {
 }
 
 template <int NX, int NU>
-void check_against_dense(int nx, int nu) {
+void check_against_dense(int nx, int nu, bool regularized) {
   std::mt19937 rng(12345);
   int agreed = 0, wrong_inertia = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const double shift = 0.05 * (trial % 12);
-    const RandomKkt k = random_kkt(nx, nu, 2 + trial % 7, shift, rng);
+    const RandomKkt k = random_kkt(nx, nu, 2 + trial % 7, shift, regularized, rng);
     const MatrixXd K = dense_kkt(k);
     const int n = static_cast<int>(k.sigma.size()), m = static_cast<int>(k.g.size());
     const VectorXd eig = Eigen::SelfAdjointEigenSolver<MatrixXd>(K, Eigen::EigenvaluesOnly).eigenvalues();
@@ -121,10 +125,15 @@ void check_against_dense(int nx, int nu) {
   EXPECT_GE(wrong_inertia, 5);
 }
 
-TEST(RiccatiKkt, FixedSizesMatchTheDenseSolveAndTheInertiaTest) { check_against_dense<4, 2>(4, 2); }
+TEST(RiccatiKkt, FixedSizesMatchTheDenseSolveAndTheInertiaTest) { check_against_dense<4, 2>(4, 2, false); }
 
 TEST(RiccatiKkt, DynamicSizesMatchTheDenseSolveAndTheInertiaTest) {
-  check_against_dense<Eigen::Dynamic, Eigen::Dynamic>(3, 2);
+  check_against_dense<Eigen::Dynamic, Eigen::Dynamic>(3, 2, false);
+}
+
+TEST(RiccatiKkt, DualRegularizationMatchesTheDenseSolveAndTheInertiaTest) {
+  check_against_dense<4, 2>(4, 2, true);
+  check_against_dense<Eigen::Dynamic, Eigen::Dynamic>(3, 2, true);
 }
 
 TEST(RiccatiKkt, CholeskyRejectsIndefiniteSingularAndNanMatrices) {

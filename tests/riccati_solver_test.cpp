@@ -400,18 +400,59 @@ TEST(RiccatiFaults, BadInputsAndSettings) {
   EXPECT_NE(bad_riccati.validate()->find("max_second_order_corrections"), std::string::npos);
 }
 
-// An initial state from which the state constraints cannot be met over the horizon: Ipopt's restoration
-// phase proves local infeasibility; this back end has no restoration phase and reports its failure.
-// Either way the solve is not usable.
-TEST(RiccatiFaults, InfeasibleProblemIsAFailedSolveNotACrash) {
-  const Problem p = make_problem("chen-allgower");
-  const Vector x0 = vec({1.8, 2.55});
+// Initial states from which the state constraints cannot be met over the horizon: the line search fails,
+// the restoration phase minimises the constraint violation and converges to an infeasible point, as
+// Ipopt's does. (chen-allgower's nonlinear dynamics; a double integrator whose velocity cannot be stopped
+// inside the box.)
+TEST(RiccatiFaults, LocallyInfeasibleProblemsAreDetectedAsIpoptDetectsThem) {
+  Matrix A(2, 2), B(2, 1);
+  A << 1, 0.1, 0, 1;
+  B << 0, 0.1;
+  const Problem lin{make_linear_system("lin", A, B, Box::uniform(2, -1, 1), Box::uniform(1, -1, 1)),
+                    StageCost(Matrix::Identity(2, 2), Matrix::Identity(1, 1))};
+  const Problem chen = make_problem("chen-allgower");
+  struct Case {
+    const Problem* p;
+    Vector x0;
+    int N;
+  };
+  for (const Case& c : {Case{&lin, vec({0.9, 0.9}), 10}, Case{&chen, vec({1.8, 2.55}), 20}}) {
+    SCOPED_TRACE(c.p->name());
+    RiccatiOcpSolver riccati;
+    IpoptOcpSolver ipopt;
+    const OcpSolution b = riccati.solve(*c.p, ZeroTerminalCost(), c.x0, c.N);
+    EXPECT_EQ(b.status, SolveStatus::kInfeasible);
+    EXPECT_EQ(ipopt.solve(*c.p, ZeroTerminalCost(), c.x0, c.N).status, SolveStatus::kInfeasible);
+    EXPECT_EQ(riccati.last_stats().restorations, 1);
+    EXPECT_GT(riccati.last_stats().restoration_iterations, 0);
+    EXPECT_GT(riccati.last_stats().primal_infeasibility, 1e-2);
+  }
+}
+
+// A warm start that puts x_1 on its bound: the line search fails at once, and the restoration phase
+// finds a point the filter accepts, from which the regular phase converges to Ipopt's solution (found
+// in a closed loop on nevistic-primbs, N = 3, where it happens at step 7).
+TEST(RiccatiFaults, RestorationPhaseRecoversFromABadWarmStart) {
+  const Problem p = make_problem("nevistic-primbs");
+  const ZeroTerminalCost terminal;
+  Vector x = vec({1.0, -1.0});
   RiccatiOcpSolver riccati;
+  OcpSolution s = riccati.solve(p, terminal, x, 3);
+  for (int k = 1; k < 7; ++k) {
+    const PrimalDual warm = shift_warm_start(s, *p.system);
+    x = p.system->f(x, s.u.col(0));
+    s = riccati.solve(p, terminal, x, 3, &warm);
+    ASSERT_EQ(s.status, SolveStatus::kSuccess) << "step " << k;
+  }
+  const PrimalDual warm = shift_warm_start(s, *p.system);
+  x = p.system->f(x, s.u.col(0));
+  const OcpSolution b = riccati.solve(p, terminal, x, 3, &warm);
   IpoptOcpSolver ipopt;
-  const OcpSolution b = riccati.solve(p, ZeroTerminalCost(), x0, 20);
-  EXPECT_EQ(b.status, SolveStatus::kRestorationFailed);
-  EXPECT_FALSE(is_usable(ipopt.solve(p, ZeroTerminalCost(), x0, 20).status));
-  EXPECT_GT(riccati.last_stats().primal_infeasibility, 1e-4);
+  const OcpSolution a = ipopt.solve(p, terminal, x, 3, &warm);
+  ASSERT_EQ(a.status, SolveStatus::kSuccess);
+  ASSERT_EQ(b.status, SolveStatus::kSuccess);
+  EXPECT_EQ(riccati.last_stats().restorations, 1);
+  EXPECT_LE(relative_difference(b.objective, a.objective), 1e-8);
 }
 
 // ---------------------------------------------------------------------------------------------------

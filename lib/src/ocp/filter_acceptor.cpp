@@ -72,9 +72,9 @@ bool FilterAcceptor::armijo_holds(double phi, double alpha_test) const {
   return compare_le(phi - ref_phi_, kEtaPhi * alpha_test * ref_gtd_, ref_phi_);
 }
 
-bool FilterAcceptor::acceptable_to_current(double theta, double phi) const {
+bool FilterAcceptor::acceptable_to_current(double theta, double phi, bool from_restoration) const {
   // Reject a barrier objective that explodes (Ipopt's obj_max_inc, in orders of magnitude).
-  if (phi > ref_phi_) {
+  if (!from_restoration && phi > ref_phi_) {
     const double base = std::abs(ref_phi_) > 10.0 ? std::log10(std::abs(ref_phi_)) : 1.0;
     if (std::log10(phi - ref_phi_) > kObjMaxInc + base) return false;
   }
@@ -91,7 +91,7 @@ bool FilterAcceptor::acceptable(double theta, double phi, double alpha_test) {
   if (theta_max_ > 0.0 && theta > theta_max_) return false;
   const bool accept = (alpha_test > 0.0 && is_f_type(alpha_test) && ref_theta_ <= theta_min_)
                           ? armijo_holds(phi, alpha_test)
-                          : acceptable_to_current(theta, phi);
+                          : acceptable_to_current(theta, phi, false);
   if (!accept) {
     last_rejection_due_to_filter_ = false;
     return false;
@@ -113,6 +113,10 @@ bool FilterAcceptor::acceptable(double theta, double phi, double alpha_test) {
   }
   last_rejection_due_to_filter_ = false;
   return true;
+}
+
+bool FilterAcceptor::acceptable_after_restoration(double theta, double phi) const {
+  return acceptable_to_filter(theta, phi) && acceptable_to_current(theta, phi, true);
 }
 
 void FilterAcceptor::update_after_accept(double phi, double alpha_test) {

@@ -29,6 +29,9 @@ class FilterAcceptor {
   [[nodiscard]] double alpha_min() const;
   /// Whether a trial point with (theta, phi), reached with step size alpha_test, is acceptable.
   [[nodiscard]] bool acceptable(double theta, double phi, double alpha_test);
+  /// Whether a point found by the restoration phase may be returned to: acceptable to the filter and a
+  /// sufficient decrease of theta or phi with respect to the reference point.
+  [[nodiscard]] bool acceptable_after_restoration(double theta, double phi) const;
   /// After acceptance: augments the filter unless the step was f-type with Armijo.
   void update_after_accept(double phi, double alpha_test);
   /// Adds the reference point (with margins), as before a restoration.
@@ -39,7 +42,7 @@ class FilterAcceptor {
  private:
   [[nodiscard]] bool is_f_type(double alpha_test) const;
   [[nodiscard]] bool armijo_holds(double phi, double alpha_test) const;
-  [[nodiscard]] bool acceptable_to_current(double theta, double phi) const;
+  [[nodiscard]] bool acceptable_to_current(double theta, double phi, bool from_restoration) const;
   [[nodiscard]] bool acceptable_to_filter(double theta, double phi) const;
 
   std::vector<std::pair<double, double>> entries_;  // (theta, phi) corners, margins included

@@ -13,20 +13,36 @@ namespace tcbench::detail {
 double KktErrors::nlp_error() const { return std::max({dual / s_d, primal, compl_zero / s_c}); }
 double KktErrors::barrier_error() const { return std::max({dual / s_d, primal, compl_mu / s_c}); }
 
-void InteriorPoint::resize(int n, int m, int max_iter) {
+InteriorPoint::InteriorPoint() = default;
+InteriorPoint::~InteriorPoint() = default;
+
+void InteriorPoint::resize(int n, int m, int max_iter, bool with_restoration) {
   n_ = n;
   m_ = m;
-  for (Vector* v : {&lo_, &hi_, &z_, &zl_, &zu_, &grad_, &jtl_, &grad_lag_, &sigma_, &bgrad_, &dz_, &dzl_,
-                    &dzu_, &dz_soc_, &dzl_soc_, &dzu_soc_, &z_trial_, &grad_trial_}) {
+  for (Vector* v :
+       {&lo_, &hi_,  &z_,   &zl_,     &zu_,      &grad_,    &jtl_,     &grad_lag_,   &sigma_, &bgrad_,
+        &dz_, &dzl_, &dzu_, &dz_soc_, &dzl_soc_, &dzu_soc_, &z_trial_, &grad_trial_, &res_z_, &corr_z_}) {
     v->resize(n);
   }
-  for (Vector* v : {&lam_, &g_, &lam_plus_, &lam_soc_, &g_soc_, &g_trial_}) v->resize(m);
+  for (Vector* v : {&lam_, &g_, &lam_plus_, &lam_soc_, &g_soc_, &g_trial_, &res_g_, &corr_g_}) v->resize(m);
   lower_idx_.reserve(static_cast<std::size_t>(n));
   upper_idx_.reserve(static_cast<std::size_t>(n));
   has_lo_.resize(static_cast<std::size_t>(n));
   has_hi_.resize(static_cast<std::size_t>(n));
   // At most one filter entry per iteration; beyond this the oldest entries are dropped.
   filter_.reserve(std::min(max_iter, 10000) + 8);
+  if (with_restoration) {
+    resto_nlp_ = std::make_unique<RestorationStructure>();
+    resto_nlp_->resize(n, m);
+    resto_ip_ = std::make_unique<InteriorPoint>();
+    resto_ip_->resize(n + 2 * m, m, max_iter, false);
+    for (Vector* v :
+         {&resto_point_.z, &resto_point_.z_lower, &resto_point_.z_upper, &resto_lo_, &resto_hi_}) {
+      v->resize(n + 2 * m);
+    }
+    resto_point_.lambda.resize(m);
+    return_test_.outer = this;
+  }
 }
 
 SolveStatus InteriorPoint::solve(OcpStructure& nlp, const Vector& lower, const Vector& upper, bool warm_start,
@@ -36,7 +52,7 @@ SolveStatus InteriorPoint::solve(OcpStructure& nlp, const Vector& lower, const V
   set_ = &settings;
   stats_ = &stats;
   stats = RiccatiSolveStats{};
-  cpu_start_ = thread_cpu_seconds();
+  cpu_start_ = settings.cpu_start;
   // Nothing carries over from an earlier solve: results depend on this solve's inputs only.
   iter_ = 0;
   acceptable_counter_ = 0;
@@ -52,6 +68,7 @@ SolveStatus InteriorPoint::solve(OcpStructure& nlp, const Vector& lower, const V
   lam_.setZero();
   obj_ = 0.0;
 
+  nlp.set_barrier_parameter(settings.mu_init);
   SolveStatus status = SolveStatus::kInvalidProblemDefinition;
   if (set_bounds(lower, upper)) {
     status = initialize(point, warm_start) ? run() : SolveStatus::kInvalidNumberDetected;
@@ -106,6 +123,7 @@ bool InteriorPoint::initialize(const PrimalDual& start, bool warm_start) {
   obj_ *= sf_;
   grad_ *= sf_;
   initial_multipliers(start, warm_start);
+  barrier_sums(z_, log_sum_, linear_sum_);
   mu_ = set_->mu_init;
   tau_ = std::max(kTauMin, 1.0 - mu_);
   return true;
@@ -133,15 +151,15 @@ void InteriorPoint::initial_multipliers(const PrimalDual& start, bool warm_start
     lam_ = (sf_ * start.lambda).cwiseMax(-kWarmMultInitMax).cwiseMin(kWarmMultInitMax);
     return;
   }
-  for (int i : lower_idx_) zl_(i) = kBoundMultInitVal;
-  for (int i : upper_idx_) zu_(i) = kBoundMultInitVal;
+  for (int i : lower_idx_) zl_(i) = set_->given_bound_multipliers ? start.z_lower(i) : kBoundMultInitVal;
+  for (int i : upper_idx_) zu_(i) = set_->given_bound_multipliers ? start.z_upper(i) : kBoundMultInitVal;
   // Least-squares multipliers: [I J'; J 0] [w; lambda] = [-(grad f - z_L + z_U); 0], by the same sweep.
   sigma_.setZero();
   g_soc_.setZero();
   lam_.setZero();
-  if (!nlp_->factor(sigma_, 0.0, /*identity_hessian=*/true)) return;
+  if (!nlp_->factor(sigma_, 0.0, /*identity_hessian=*/true, nullptr)) return;
   bgrad_ = grad_ - zl_ + zu_;
-  nlp_->solve(bgrad_, g_soc_, dz_, lam_);
+  solve_kkt(bgrad_, g_soc_, dz_, lam_);
   if (!lam_.allFinite() || lam_.lpNorm<Eigen::Infinity>() > kConstrMultInitMax) lam_.setZero();
 }
 
@@ -177,6 +195,10 @@ bool InteriorPoint::current_is_acceptable(const KktErrors& e) const {
 
 bool InteriorPoint::check_convergence(SolveStatus& status) {
   err_ = errors(mu_);
+  if (set_->monitor != nullptr && iter_ > 0 && set_->monitor->stop(z_)) {
+    status = SolveStatus::kUserStop;
+    return true;
+  }
   if (err_.nlp_error() <= set_->tol && err_.dual / sf_ <= kDualInfTol && err_.primal <= kConstrViolTol &&
       err_.compl_zero / sf_ <= kComplInfTol) {
     status = SolveStatus::kSuccess;
@@ -222,6 +244,14 @@ bool InteriorPoint::update_barrier() {
     if (!changed && tiny) return false;
     mu_ = mu;
     tau_ = std::max(kTauMin, 1.0 - mu_);
+    if (changed && nlp_->set_barrier_parameter(mu_)) {
+      // The objective itself depends on mu: evaluate it again at the current point (where it was
+      // evaluated before, so this does not fail in practice).
+      if (!nlp_->first_order(z_, g_, obj_, grad_)) return false;
+      obj_ *= sf_;
+      grad_ *= sf_;
+      err_ = errors(mu_);
+    }
     if (changed) {
       error = std::max({err_.dual / err_.s_d, err_.primal, compl_mu(mu_) / err_.s_c});
       done = error > kBarrierTolFactor * mu_;
@@ -256,12 +286,12 @@ bool InteriorPoint::compute_direction() {
     if (!has_lo_[static_cast<std::size_t>(i)]) bgrad_(i) -= kKappaD * mu_;
   }
   ++stats_->factorizations;
-  if (!nlp_->factor(sigma_, 0.0, false)) {
+  if (!nlp_->factor(sigma_, 0.0, false, nullptr)) {
     double delta = delta_w_last_ == 0.0 ? kFirstHessianPerturbation
                                         : std::max(kMinHessianPerturbation, kPerturbDecFact * delta_w_last_);
     for (;;) {
       ++stats_->factorizations;
-      if (nlp_->factor(sigma_, delta, false)) break;
+      if (nlp_->factor(sigma_, delta, false, nullptr)) break;
       delta *= (delta_w_last_ == 0.0 || 1e5 * delta_w_last_ < delta) ? kPerturbIncFactFirst : kPerturbIncFact;
       if (delta > kMaxHessianPerturbation) {
         delta_w_last_ = 0.0;
@@ -272,11 +302,33 @@ bool InteriorPoint::compute_direction() {
     ++stats_->inertia_corrections;
     stats_->last_delta_w = delta;
   }
-  nlp_->solve(bgrad_, g_, dz_, lam_plus_);
+  solve_kkt(bgrad_, g_, dz_, lam_plus_);
   if (!dz_.allFinite() || !lam_plus_.allFinite()) return false;
   lam_plus_ -= lam_;  // from here on the multiplier step
   bound_multiplier_steps(dz_, dzl_, dzu_);
   return true;
+}
+
+// The Newton system H dz + J' lambda = -gradient, J dz = -g with Ipopt's iterative refinement: while the
+// residual is large relative to the solution and the right-hand side (residual_ratio_max), correct with
+// the same factorisation (at most max_refinement_steps times). The eliminated slacks of the restoration
+// phase make these systems badly scaled; the recursion alone then loses digits that matter.
+void InteriorPoint::solve_kkt(const Vector& gradient, const Vector& g, Vector& dz, Vector& lambda_plus) {
+  nlp_->solve(gradient, g, dz, lambda_plus);
+  const double rhs = std::max(gradient.lpNorm<Eigen::Infinity>(), g.lpNorm<Eigen::Infinity>());
+  for (int step = 0; step < kMaxRefinementSteps; ++step) {
+    nlp_->multiply(dz, lambda_plus, res_z_, res_g_);
+    res_z_ = -gradient - res_z_;
+    res_g_ = -g - res_g_;
+    const double residual = std::max(res_z_.lpNorm<Eigen::Infinity>(), res_g_.lpNorm<Eigen::Infinity>());
+    const double solution = std::max(dz.lpNorm<Eigen::Infinity>(), lambda_plus.lpNorm<Eigen::Infinity>());
+    if (!(residual > kResidualRatioMax * (std::min(solution, kMaxCond * rhs) + rhs))) return;
+    res_z_ = -res_z_;
+    res_g_ = -res_g_;
+    nlp_->solve(res_z_, res_g_, corr_z_, corr_g_);
+    dz += corr_z_;
+    lambda_plus += corr_g_;
+  }
 }
 
 // The eliminated rows: dz_L = mu/s_L - z_L - (z_L/s_L) dz, dz_U = mu/s_U - z_U + (z_U/s_U) dz.
@@ -315,25 +367,31 @@ double InteriorPoint::dual_fraction_to_boundary(const Vector& dzl, const Vector&
   return alpha;
 }
 
-double InteriorPoint::barrier_value(const Vector& z, double scaled_objective) const {
-  double phi = scaled_objective;
+void InteriorPoint::barrier_sums(const Vector& z, double& log_sum, double& linear_sum) const {
+  log_sum = 0.0;
+  linear_sum = 0.0;
   for (int i : lower_idx_) {
     const double s = z(i) - lo_(i);
-    phi -= mu_ * std::log(s);
-    if (!has_hi_[static_cast<std::size_t>(i)]) phi += kKappaD * mu_ * s;
+    log_sum += std::log(s);
+    if (!has_hi_[static_cast<std::size_t>(i)]) linear_sum += s;
   }
   for (int i : upper_idx_) {
     const double s = hi_(i) - z(i);
-    phi -= mu_ * std::log(s);
-    if (!has_lo_[static_cast<std::size_t>(i)]) phi += kKappaD * mu_ * s;
+    log_sum += std::log(s);
+    if (!has_lo_[static_cast<std::size_t>(i)]) linear_sum += s;
   }
-  return phi;
+}
+
+double InteriorPoint::barrier(double scaled_objective, double log_sum, double linear_sum) const {
+  return scaled_objective - mu_ * log_sum + kKappaD * mu_ * linear_sum;
 }
 
 // z + alpha dz, with the multipliers following (the equality ones with the primal step size), then
 // Ipopt's safeguard that keeps every z_i s_i within a factor kappa_sigma of mu.
 void InteriorPoint::accept_trial(double alpha_primal, double alpha_dual) {
-  std::swap(z_, z_trial_);
+  std::swap(z_, z_trial_);  // the trial point is always the last one evaluated
+  log_sum_ = log_sum_trial_;
+  linear_sum_ = linear_sum_trial_;
   lam_ += alpha_primal * lam_plus_;
   zl_ += alpha_dual * dzl_;
   zu_ += alpha_dual * dzu_;

@@ -41,6 +41,11 @@ inline constexpr double kPerturbDecFact = 1.0 / 3.0;       // perturb_dec_fact
 inline constexpr double kPerturbIncFact = 8.0;             // perturb_inc_fact
 inline constexpr double kPerturbIncFactFirst = 100.0;      // perturb_inc_fact_first
 
+// Linear solves.
+inline constexpr double kResidualRatioMax = 1e-10;  // residual_ratio_max
+inline constexpr int kMaxRefinementSteps = 10;      // max_refinement_steps
+inline constexpr double kMaxCond = 1e6;             // the bound on ||x|| / ||b|| in Ipopt's residual ratio
+
 // Line search.
 inline constexpr double kAlphaRedFactor = 0.5;             // alpha_red_factor
 inline constexpr double kKappaSoc = 0.99;                  // kappa_soc
@@ -48,5 +53,10 @@ inline constexpr double kTinyStepTol = 10.0 * kEpsilon;    // tiny_step_tol
 inline constexpr double kTinyStepYTol = 1e-2;              // tiny_step_y_tol
 inline constexpr double kSoftRestoReduction = 1.0 - 1e-4;  // soft_resto_pderror_reduction_factor
 inline constexpr int kMaxSoftRestoIters = 10;              // max_soft_resto_iters
+
+// Restoration phase.
+inline constexpr double kRestoPenalty = 1000.0;                 // resto_penalty_parameter (rho)
+inline constexpr double kRequiredInfeasibilityReduction = 0.9;  // required_infeasibility_reduction
+inline constexpr double kBoundMultResetThreshold = 1000.0;      // bound_mult_reset_threshold
 
 }  // namespace tcbench::detail

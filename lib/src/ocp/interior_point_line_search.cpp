@@ -1,5 +1,5 @@
 // The globalisation of InteriorPoint (interior_point.hpp): Ipopt's backtracking filter line search with
-// second-order corrections, tiny-step handling and the soft restoration phase.
+// second-order corrections, tiny-step handling and the fallbacks (soft restoration, restoration phase).
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +13,8 @@ bool InteriorPoint::evaluate_trial(double alpha, const Vector& dz) {
   if (!nlp_->values(z_trial_, g_trial_, obj_trial_)) return false;
   obj_trial_ *= sf_;
   theta_trial_ = g_trial_.lpNorm<1>();
-  phi_trial_ = barrier_value(z_trial_, obj_trial_);
+  barrier_sums(z_trial_, log_sum_trial_, linear_sum_trial_);
+  phi_trial_ = barrier(obj_trial_, log_sum_trial_, linear_sum_trial_);
   return std::isfinite(phi_trial_);
 }
 
@@ -26,7 +27,7 @@ bool InteriorPoint::tiny_step() const {
 }
 
 InteriorPoint::StepOutcome InteriorPoint::line_search(SolveStatus& failure) {
-  filter_.begin(err_.theta, barrier_value(z_, obj_), bgrad_.dot(dz_));
+  filter_.begin(err_.theta, barrier(obj_, log_sum_, linear_sum_), bgrad_.dot(dz_));
   bool accepted = false;
   bool dual_step_pending = true;  // the soft restoration step moves the multipliers itself
   double alpha_primal = 0.0;
@@ -56,8 +57,7 @@ InteriorPoint::StepOutcome InteriorPoint::line_search(SolveStatus& failure) {
     if (dual_step_pending) accept_trial(alpha_primal, dual_fraction_to_boundary(dzl_, dzu_));
     return StepOutcome::kAccepted;
   }
-  // The line search failed: Ipopt's soft restoration phase, then (instead of the full restoration phase,
-  // which this method does not have) the end of the solve.
+  // The line search failed: Ipopt's soft restoration phase, then the restoration phase.
   if (!in_soft_restoration_) {
     filter_.augment();
     bool satisfies_filter = false;
@@ -66,7 +66,13 @@ InteriorPoint::StepOutcome InteriorPoint::line_search(SolveStatus& failure) {
       return StepOutcome::kAccepted;
     }
   }
-  failure = current_is_acceptable(err_) ? SolveStatus::kAcceptable : SolveStatus::kRestorationFailed;
+  if (current_is_acceptable(err_)) {
+    failure = SolveStatus::kAcceptable;
+  } else if (!set_->restoration) {
+    failure = SolveStatus::kRestorationFailed;
+  } else if ((failure = restore()) == SolveStatus::kSuccess) {
+    return StepOutcome::kAccepted;  // the restoration phase's point replaced the iterate
+  }
   return StepOutcome::kFailed;
 }
 
@@ -103,7 +109,7 @@ bool InteriorPoint::second_order_correction(double alpha_max, double& alpha_soc)
   for (int count = 0; count < set_->max_soc && (count == 0 || theta <= kKappaSoc * theta_old); ++count) {
     theta_old = theta;
     g_soc_ = alpha * g_soc_ + g_trial_;
-    nlp_->solve(bgrad_, g_soc_, dz_soc_, lam_soc_);
+    solve_kkt(bgrad_, g_soc_, dz_soc_, lam_soc_);
     alpha = primal_fraction_to_boundary(dz_soc_);
     if (!evaluate_trial(alpha, dz_soc_)) return false;
     if (filter_.acceptable(theta_trial_, phi_trial_, alpha_max)) {

@@ -19,6 +19,7 @@ class StagedOcp final : public OcpStructure {
   explicit StagedOcp(const StageLayout& layout)
       : lay_(layout),
         kkt_(layout),
+        sigma_(layout.horizon * layout.nb()),
         Q_(layout.nx, layout.nx),
         R_(layout.nu, layout.nu),
         P_terminal_(layout.nx, layout.nx),
@@ -107,12 +108,57 @@ class StagedOcp final : public OcpStructure {
     return finite && WN.allFinite();
   }
 
-  bool factor(const Vector& sigma, double delta_w, bool identity_hessian) override {
-    return kkt_.factor(sigma, delta_w, identity_hessian);
+  bool factor(const Vector& sigma, double delta_w, bool identity_hessian,
+              const Vector* dual_regularization) override {
+    sigma_ = sigma;  // kept for multiply()
+    delta_ = delta_w;
+    identity_ = identity_hessian;
+    return kkt_.factor(sigma, delta_w, identity_hessian, dual_regularization);
   }
 
   void solve(const Vector& gradient, const Vector& g, Vector& dz, Vector& lambda_plus) override {
     kkt_.solve(gradient, g, dz, lambda_plus);
+  }
+
+  void multiply(const Vector& dz, const Vector& lambda, Vector& out_z, Vector& out_g) const override {
+    const int N = lay_.horizon, nx = lay_.nx, nu = lay_.nu;
+    for (int k = 0; k < N; ++k) {
+      const auto& s = kkt_.stage(k);
+      const auto du = dz.template segment<NU>(lay_.u_index(k), nu);
+      const auto lam = lambda.template segment<NX>(lay_.g_index(k), nx);
+      auto ou = out_z.template segment<NU>(lay_.u_index(k), nu);
+      auto og = out_g.template segment<NX>(lay_.g_index(k), nx);
+      if (identity_) {
+        ou = du;
+      } else {
+        ou.noalias() = s.W.template block<NU, NU>(nx, nx, nu, nu) * du;
+      }
+      ou.noalias() += s.B.transpose() * lam;
+      og.noalias() = s.B * du;
+      og -= dz.template segment<NX>(lay_.x_index(k + 1), nx);
+      if (k == 0) continue;  // dx_0 = 0
+      const auto dx = dz.template segment<NX>(lay_.x_index(k), nx);
+      auto ox = out_z.template segment<NX>(lay_.x_index(k), nx);
+      if (identity_) {
+        ox = dx;
+      } else {
+        ox.noalias() = s.W.template block<NX, NX>(0, 0, nx, nx) * dx;
+        ox.noalias() += s.W.template block<NX, NU>(0, nx, nx, nu) * du;
+        ou.noalias() += s.W.template block<NU, NX>(nx, 0, nu, nx) * dx;
+      }
+      ox.noalias() += s.A.transpose() * lam;
+      ox -= lambda.template segment<NX>(lay_.g_index(k - 1), nx);
+      og.noalias() += s.A * dx;
+    }
+    const auto dxN = dz.template segment<NX>(lay_.x_index(N), nx);
+    auto oN = out_z.template segment<NX>(lay_.x_index(N), nx);
+    if (identity_) {
+      oN = dxN;
+    } else {
+      oN.noalias() = kkt_.terminal_hessian() * dxN;
+    }
+    oN -= lambda.template segment<NX>(lay_.g_index(N - 1), nx);
+    if (!identity_) out_z.array() += (sigma_.array() + delta_) * dz.array();
   }
 
  private:
@@ -140,6 +186,9 @@ class StagedOcp final : public OcpStructure {
   const System* system_ = nullptr;
   const TerminalCost* terminal_ = nullptr;
   bool quadratic_terminal_ = false;
+  Vector sigma_;  // of the last factorisation
+  double delta_ = 0.0;
+  bool identity_ = false;
   MatX Q_;
   MatU R_;
   MatX P_terminal_;

@@ -22,6 +22,9 @@ class OcpStructure {
 
   /// The problem of the next evaluations; the references must outlive them. Does not allocate.
   virtual void bind(const Problem& problem, const TerminalCost& terminal, const VectorView& x0) = 0;
+  /// The barrier parameter of the coming evaluations. True when the objective depends on it (the
+  /// restoration problem's proximity term), so that the caller must evaluate it again.
+  virtual bool set_barrier_parameter(double /*mu*/) { return false; }
 
   /// g(z) and the (unscaled) objective; false when either is not finite.
   virtual bool values(const Vector& z, Vector& g, double& objective) = 0;
@@ -34,14 +37,19 @@ class OcpStructure {
   /// the scaled Lagrangian) for the next factorisations. False when it is not finite.
   virtual bool hessian(const Vector& z, const Vector& lambda, double objective_factor) = 0;
 
-  /// Factorises the condensed KKT matrix [H J'; J 0] with H = W + diag(sigma) + delta_w I (or, with
-  /// identity_hessian, H = I) by the backward Riccati recursion. False when a stage's reduced Hessian is
-  /// not positive definite: then the KKT matrix does not have the inertia (n, m, 0), and the interior-point
-  /// method must raise delta_w.
-  virtual bool factor(const Vector& sigma, double delta_w, bool identity_hessian) = 0;
+  /// Factorises the condensed KKT matrix [H J'; J -D] with H = W + diag(sigma) + delta_w I (or, with
+  /// identity_hessian, H = I) and D = diag(*dual_regularization) (nullptr: D = 0; the restoration phase
+  /// eliminates its slacks into D > 0) by the backward Riccati recursion. False when a stage's reduced
+  /// Hessian is not positive definite: then the KKT matrix does not have the inertia (n, m, 0), and the
+  /// interior-point method must raise delta_w.
+  virtual bool factor(const Vector& sigma, double delta_w, bool identity_hessian,
+                      const Vector* dual_regularization) = 0;
   /// With the last successful factorisation: the solution of
-  ///   H dz + J' lambda_plus = -gradient,  J dz = -g.
+  ///   H dz + J' lambda_plus = -gradient,  J dz - D lambda_plus = -g.
   virtual void solve(const Vector& gradient, const Vector& g, Vector& dz, Vector& lambda_plus) = 0;
+  /// With the matrices of the last factorisation, but without D: out_z = H dz + J' lambda, out_g = J dz.
+  /// For the residuals of iterative refinement.
+  virtual void multiply(const Vector& dz, const Vector& lambda, Vector& out_z, Vector& out_g) const = 0;
 };
 
 /// A structure for this shape, with fixed-size stage matrices for the shapes of the catalog systems

@@ -2,18 +2,23 @@
 // Private: the Riccati recursion that solves the condensed KKT system of problem (7),
 //
 //   [H  J'] [dz     ]     [gradient]
-//   [J  0 ] [lambda+] = - [g       ],   H = blockdiag(H_0, ..., H_{N-1}, H_N),
+//   [J  -D] [lambda+] = - [g       ],   H = blockdiag(H_0, ..., H_{N-1}, H_N),  D >= 0 diagonal,
 //
-// as the equality-constrained LQ problem  min sum_k 1/2 [dx;du]' H_k [dx;du] + gradient' dz  subject to
-// dx_{k+1} = A_k dx_k + B_k du_k + g_k, dx_0 = 0 (x_0 is data). Backward, with (P, p) the cost-to-go of
-// node k+1:
+// as an LQ problem in (dx_k, du_k) with the linearised dynamics dx_{k+1} = A_k dx_k + B_k du_k + g_k - D_k
+// lambda+_k and dx_0 = 0 (x_0 is data). D = 0 is the Newton system of the interior-point method; D > 0
+// comes from the restoration phase, whose slacks p, n on the dynamics are eliminated into it.
 //
-//   Rt = H_uu + B'PB,  St = H_ux + B'PA,  Rt = L L' (Cholesky),  Y = L^{-1} St,  y = L^{-1} (r + B'(p + P
-//   g_k)) P_k = H_xx + A'PA - Y'Y,  p_k = q + A'(p + P g_k) - Y'y
+// Backward, with (P, p) the cost-to-go of node k+1:
 //
-// and forward du_k = -L^{-T} (Y dx_k + y), dx_{k+1} = A dx_k + B du_k + g_k, lambda+_k = P_{k+1} dx_{k+1} +
-// p_{k+1} (the multiplier of g_k is the gradient of the cost-to-go at x_{k+1}). With x_0 fixed and x_N
-// free, the KKT matrix has inertia (n, m, 0) exactly when every Rt is positive definite, so a failed
+//   (D > 0 only)  S = D_k^{1/2},  M = I + S P S = Lm Lm',  P <- S^{-1} M^{-1} S P,  p <- S^{-1} M^{-1} S p
+//   Rt = H_uu + B'PB,  St = H_ux + B'PA,  Rt = L L',  Y = L^{-1} St,  y = L^{-1} (r + B'(p + P g_k))
+//   P_k = H_xx + A'PA - Y'Y,  p_k = q + A'(p + P g_k) - Y'y
+//
+// and forward du_k = -L^{-T} (Y dx_k + y), a = A dx_k + B du_k + g_k, lambda+_k = P a + p (the multiplier
+// of g_k is the gradient of the cost-to-go at node k+1), dx_{k+1} = a - D_k lambda+_k. (With D > 0 the
+// cost-to-go is minimised over a slack w in dx_{k+1} = a + w penalised by w'D^{-1}w/2: (I + P D)^{-1} P,
+// written so that nothing cancels, as D spans many orders of magnitude.) With x_0 fixed and x_N free the
+// KKT matrix has inertia (n, m, 0) exactly when every Rt (and every M) is positive definite, so a failed
 // Cholesky is the inertia test. H_0's x-blocks and P_0 are never needed (dx_0 = 0).
 //
 // Template parameters are the compile-time sizes (Eigen::Dynamic for any); storage is allocated in the
@@ -21,9 +26,9 @@
 
 #include <Eigen/Core>
 
-#include <algorithm>
-#include <cmath>
 #include <vector>
+
+#include "small_cholesky.hpp"
 
 namespace tcbench::detail {
 
@@ -38,30 +43,6 @@ struct StageLayout {
   [[nodiscard]] int g_index(int k) const { return k * nx; }
 };
 
-/// Lower Cholesky factor of the symmetric matrix `a` in place (the upper triangle is left as it was).
-/// False when a pivot is not positive, relative to the largest diagonal entry: the matrix is then not
-/// (numerically) positive definite. NaN pivots fail too.
-template <class M>
-bool cholesky_in_place(M& a) {
-  const Eigen::Index n = a.rows();
-  double scale = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) scale = std::max(scale, std::abs(a(j, j)));
-  const double tiny = 1e-14 * scale;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double d = a(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
-    if (!(d > tiny)) return false;
-    const double l = std::sqrt(d);
-    a(j, j) = l;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = a(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) v -= a(i, k) * a(j, k);
-      a(i, j) = v / l;
-    }
-  }
-  return true;
-}
-
 template <int NX, int NU>
 class RiccatiKkt {
  public:
@@ -75,7 +56,9 @@ class RiccatiKkt {
   using VecU = Eigen::Matrix<double, NU, 1>;
 
   /// Stage k: inputs A, B (linearised dynamics) and W (Hessian of the Lagrangian in (x_k, u_k)) are set
-  /// by the owner; L, Y, y, P, p are the recursion's (P, p: cost-to-go of node k, for k >= 1).
+  /// by the owner; the rest is the recursion's: L, Y, y of the stage, P, p the cost-to-go of node k
+  /// (k >= 1), and with D > 0 the regularised cost-to-go Pt, pt of node k+1, sd = D_k^{1/2} and the
+  /// Cholesky factor Lm of M.
   struct Stage {
     MatX A;
     MatXU B;
@@ -85,6 +68,10 @@ class RiccatiKkt {
     VecU y;
     MatX P;
     VecX p;
+    MatX Pt;
+    VecX pt;
+    MatX Lm;
+    VecX sd;
   };
 
   explicit RiccatiKkt(const StageLayout& layout)
@@ -105,10 +92,13 @@ class RiccatiKkt {
   [[nodiscard]] const Stage& stage(int k) const { return stages_[static_cast<std::size_t>(k)]; }
   /// Hessian of the terminal cost (scaled), set by the owner.
   MatX& terminal_hessian() { return WN_; }
+  [[nodiscard]] const MatX& terminal_hessian() const { return WN_; }
 
-  /// Backward matrix recursion for H = W + diag(sigma) + delta I (or H = I). False on wrong inertia.
-  bool factor(const Eigen::VectorXd& sigma, double delta, bool identity) {
+  /// Backward matrix recursion for H = W + diag(sigma) + delta I (or H = I) and the dual regularisation
+  /// D (nullptr: D = 0; otherwise D > 0). False on wrong inertia.
+  bool factor(const Eigen::VectorXd& sigma, double delta, bool identity, const Eigen::VectorXd* D) {
     const int N = lay_.horizon, nx = lay_.nx, nu = lay_.nu;
+    regularized_ = D != nullptr;
     if (identity) {
       PN_.setIdentity();
     } else {
@@ -118,8 +108,12 @@ class RiccatiKkt {
     }
     for (int k = N - 1; k >= 0; --k) {
       Stage& s = stage(k);
-      const MatX& P = (k + 1 == N) ? PN_ : stage(k + 1).P;
-      PB_.noalias() = P * s.B;
+      const MatX* P = (k + 1 == N) ? &PN_ : &stage(k + 1).P;
+      if (regularized_) {
+        if (!regularize_node(s, *P, *D, k)) return false;
+        P = &s.Pt;
+      }
+      PB_.noalias() = *P * s.B;
       if (identity) {
         Rt_.setIdentity();
       } else {
@@ -131,7 +125,7 @@ class RiccatiKkt {
       if (!cholesky_in_place(Rt_)) return false;
       s.L = Rt_;
       if (k == 0) break;  // x_0 is data: node 0 has no cost-to-go to compute
-      reduce_node(s, P, sigma, delta, identity, k);
+      reduce_node(s, *P, sigma, delta, identity, k);
     }
     return true;
   }
@@ -143,41 +137,53 @@ class RiccatiKkt {
     pN_ = grad.template segment<NX>(lay_.x_index(N), nx);
     for (int k = N - 1; k >= 0; --k) {
       Stage& s = stage(k);
-      const bool last = (k + 1 == N);
-      s_ = last ? pN_ : stage(k + 1).p;
-      s_.noalias() += (last ? PN_ : stage(k + 1).P) * g.template segment<NX>(lay_.g_index(k), nx);
+      if (regularized_) {
+        s.pt = s.sd.cwiseProduct(next_p(k));
+        solve_lower(s.Lm, s.pt);
+        solve_lower_transposed(s.Lm, s.pt);
+        s.pt = s.pt.cwiseQuotient(s.sd);
+      }
+      s_ = next_p_used(k);
+      s_.noalias() += next_P_used(k) * g.template segment<NX>(lay_.g_index(k), nx);
       s.y = grad.template segment<NU>(lay_.u_index(k), nu);
       s.y.noalias() += s.B.transpose() * s_;
-      s.L.template triangularView<Eigen::Lower>().solveInPlace(s.y);
+      solve_lower(s.L, s.y);
       if (k == 0) break;
       s.p = grad.template segment<NX>(lay_.x_index(k), nx);
       s.p.noalias() += s.A.transpose() * s_;
       s.p.noalias() -= s.Y.transpose() * s.y;
     }
-    dx_.setZero();
-    for (int k = 0; k < N; ++k) {
-      const Stage& s = stage(k);
-      du_ = s.y;
-      if (k > 0) du_.noalias() += s.Y * dx_;
-      s.L.template triangularView<Eigen::Lower>().transpose().solveInPlace(du_);
-      du_ = -du_;
-      dz.template segment<NU>(lay_.u_index(k), nu) = du_;
-      dxn_ = g.template segment<NX>(lay_.g_index(k), nx);
-      if (k > 0) dxn_.noalias() += s.A * dx_;
-      dxn_.noalias() += s.B * du_;
-      dz.template segment<NX>(lay_.x_index(k + 1), nx) = dxn_;
-      const bool last = (k + 1 == N);
-      auto lam = lambda_plus.template segment<NX>(lay_.g_index(k), nx);
-      lam = last ? pN_ : stage(k + 1).p;
-      lam.noalias() += (last ? PN_ : stage(k + 1).P) * dxn_;
-      dx_ = dxn_;
-    }
+    forward(g, dz, lambda_plus);
   }
 
  private:
   static Stage make_stage(int nx, int nu) {
-    return Stage{MatX(nx, nx),  MatXU(nx, nu), MatZ(nx + nu, nx + nu), MatU(nu, nu),
-                 MatUX(nu, nx), VecU(nu),      MatX(nx, nx),           VecX(nx)};
+    return Stage{MatX(nx, nx), MatXU(nx, nu), MatZ(nx + nu, nx + nu), MatU(nu, nu), MatUX(nu, nx), VecU(nu),
+                 MatX(nx, nx), VecX(nx),      MatX(nx, nx),           VecX(nx),     MatX(nx, nx),  VecX(nx)};
+  }
+
+  // The cost-to-go of node k+1 as stage k sees it: regularised by D_k, or as computed.
+  const VecX& next_p(int k) const { return k + 1 == lay_.horizon ? pN_ : stage(k + 1).p; }
+  const VecX& next_p_used(int k) const { return regularized_ ? stage(k).pt : next_p(k); }
+  const MatX& next_P_used(int k) const {
+    if (regularized_) return stage(k).Pt;
+    return k + 1 == lay_.horizon ? PN_ : stage(k + 1).P;
+  }
+
+  // Pt = S^{-1} M^{-1} S P with S = D_k^{1/2}, M = I + S P S. (Equal to P - (S P)' M^{-1} (S P), which
+  // cancels when S P S is large.) False when M is not positive definite.
+  bool regularize_node(Stage& s, const MatX& P, const Eigen::VectorXd& D, int k) {
+    s.sd = D.template segment<NX>(lay_.g_index(k), lay_.nx).cwiseSqrt();
+    s.Pt = s.sd.asDiagonal() * P;  // S P
+    s.Lm = s.Pt * s.sd.asDiagonal();
+    s.Lm.diagonal().array() += 1.0;
+    if (!cholesky_in_place(s.Lm)) return false;
+    solve_lower(s.Lm, s.Pt);
+    solve_lower_transposed(s.Lm, s.Pt);
+    s.Pt = s.sd.cwiseInverse().asDiagonal() * s.Pt;
+    PA_ = s.Pt.transpose();
+    s.Pt = 0.5 * (s.Pt + PA_);
+    return true;
   }
 
   // P_k = H_xx + A'PA - Y'Y with Y = L^{-1} St, St = H_ux + B'PA (PB_ already holds P B).
@@ -195,7 +201,7 @@ class RiccatiKkt {
       s.P.diagonal().array() += delta;
     }
     s.Y.noalias() += s.B.transpose() * PA_;
-    s.L.template triangularView<Eigen::Lower>().solveInPlace(s.Y);
+    solve_lower(s.L, s.Y);
     s.P.noalias() += s.A.transpose() * PA_;
     s.P.noalias() -= s.Y.transpose() * s.Y;
     // Rounding makes P slightly unsymmetric; the recursion assumes symmetry.
@@ -203,10 +209,33 @@ class RiccatiKkt {
     s.P = 0.5 * (s.P + PA_);
   }
 
+  void forward(const Eigen::VectorXd& g, Eigen::VectorXd& dz, Eigen::VectorXd& lambda_plus) {
+    const int N = lay_.horizon, nx = lay_.nx, nu = lay_.nu;
+    dx_.setZero();
+    for (int k = 0; k < N; ++k) {
+      const Stage& s = stage(k);
+      du_ = s.y;
+      if (k > 0) du_.noalias() += s.Y * dx_;
+      solve_lower_transposed(s.L, du_);
+      du_ = -du_;
+      dz.template segment<NU>(lay_.u_index(k), nu) = du_;
+      dxn_ = g.template segment<NX>(lay_.g_index(k), nx);
+      if (k > 0) dxn_.noalias() += s.A * dx_;
+      dxn_.noalias() += s.B * du_;
+      auto lam = lambda_plus.template segment<NX>(lay_.g_index(k), nx);
+      lam = next_p_used(k);
+      lam.noalias() += next_P_used(k) * dxn_;
+      if (regularized_) dxn_ -= s.sd.cwiseProduct(s.sd).cwiseProduct(lam);
+      dz.template segment<NX>(lay_.x_index(k + 1), nx) = dxn_;
+      dx_ = dxn_;
+    }
+  }
+
   StageLayout lay_;
   std::vector<Stage> stages_;
   MatX WN_, PN_;
   VecX pN_;
+  bool regularized_ = false;
   // Workspace of the sweeps.
   MatX PA_;
   MatXU PB_;

@@ -64,7 +64,7 @@ struct RiccatiOcpSolver::Impl {
     nu = nu_;
     horizon = horizon_;
     const int n = nlp->num_variables(), m = nlp->num_constraints();
-    ip.resize(n, m, settings.max_iter);
+    ip.resize(n, m, settings.max_iter, /*with_restoration=*/true);
     lower.resize(n);
     upper.resize(n);
   }
@@ -180,8 +180,9 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
   }
   s.set_bounds(*problem.system);
   s.nlp->bind(problem, terminal, x0);
-  out.status =
-      s.ip.solve(*s.nlp, s.lower, s.upper, warm, s.ip_settings(warm), out.iterate, out.objective, s.stats);
+  detail::InteriorPointSettings ips = s.ip_settings(warm);
+  ips.cpu_start = thread_cpu_seconds();  // max_cpu_time counts from here, restoration phases included
+  out.status = s.ip.solve(*s.nlp, s.lower, s.upper, warm, ips, out.iterate, out.objective, s.stats);
   out.iterations = s.stats.iterations;
   out.warm_started = warm;
   s.fill_trajectories(x0, out);

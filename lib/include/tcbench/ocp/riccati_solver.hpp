@@ -7,9 +7,9 @@
 /// z = [u_0, x_1, u_1, ..., u_{N-1}, x_N], constraints g_k = f(x_k, u_k) - x_{k+1} = 0, boxes on every u_k
 /// and on x_1..x_{N-1}, x_N free), and the method follows Ipopt's (Wächter & Biegler 2006): log-barrier
 /// subproblems with the monotone barrier update, exact Hessian of the Lagrangian, inertia correction,
-/// fraction to the boundary, filter line search with second-order corrections, gradient-based
-/// objective scaling and termination on the scaled KKT error. What differs is the linear algebra: the
-/// bound multipliers are eliminated and the remaining stage-wise KKT system
+/// fraction to the boundary, filter line search with second-order corrections and the feasibility
+/// restoration phase, gradient-based objective scaling and termination on the scaled KKT error. What differs
+/// is the linear algebra: the bound multipliers are eliminated and the remaining stage-wise KKT system
 ///
 ///   [W + Sigma + delta_w I   J'] [dz     ]     [grad phi_mu]
 ///   [J                       0 ] [lambda+] = - [g          ]
@@ -62,6 +62,8 @@ struct RiccatiSolveStats {
   double last_delta_w = 0.0;          ///< last non-zero Hessian perturbation
   int backtracks = 0;                 ///< rejected trial points, over all line searches
   int second_order_corrections = 0;   ///< accepted second-order corrections
+  int restorations = 0;               ///< calls of the restoration phase
+  int restoration_iterations = 0;     ///< iterations spent in it (included in `iterations`)
 };
 
 class RiccatiOcpSolver final : public OcpSolver {
