@@ -8,8 +8,10 @@
 /// and on x_1..x_{N-1}, x_N free), and the method follows Ipopt's (Wächter & Biegler 2006): log-barrier
 /// subproblems with the monotone barrier update, exact Hessian of the Lagrangian, inertia correction,
 /// fraction to the boundary, filter line search with second-order corrections and the feasibility
-/// restoration phase, gradient-based objective scaling and termination on the scaled KKT error. What differs
-/// is the linear algebra: the bound multipliers are eliminated and the remaining stage-wise KKT system
+/// restoration phase, gradient-based objective scaling and termination on the scaled KKT error, with
+/// Ipopt 3.11's default constants. (Not carried over: Ipopt's constraint scaling, the identity on every
+/// catalog system, and its watchdog.) What differs is the linear algebra: the bound multipliers are
+/// eliminated and the remaining stage-wise KKT system
 ///
 ///   [W + Sigma + delta_w I   J'] [dz     ]     [grad phi_mu]
 ///   [J                       0 ] [lambda+] = - [g          ]
