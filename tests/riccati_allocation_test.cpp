@@ -1,8 +1,8 @@
 // RiccatiOcpSolver::solve_into allocates nothing once it has solved a problem of the same shape: warm-
-// started closed-loop steps (quadratic and learned terminal costs, compiled-in and dynamic sizes) and cold
-// solves. Heap allocations are counted by interposing malloc, as in terminal_allocation_test.cpp (glibc
-// only; Eigen allocates through malloc directly). Not under the sanitizers (TCBENCH_SANITIZED), whose
-// allocators replace malloc themselves.
+// started closed-loop steps (quadratic and learned terminal costs, compiled-in and dynamic sizes), cold
+// solves, and solves that run the restoration phase. Heap allocations are counted by interposing malloc, as
+// in terminal_allocation_test.cpp (glibc only; Eigen allocates through malloc directly). Not under the
+// sanitizers (TCBENCH_SANITIZED), whose allocators replace malloc themselves.
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -116,6 +116,23 @@ TEST(RiccatiNoAllocation, DynamicSizesAndOtherShapes) {
                   StageCost(Matrix::Identity(3, 3), Matrix::Identity(2, 2))};
   expect_allocation_free_loop(p, QuadraticTerminalCost(lqr_at_origin(p).P),
                               (Vector(3) << 1.0, -2.0, 0.5).finished(), 12);
+}
+// The restoration phase's problem, its interior-point method and their workspace are allocated with the
+// shape too: a solve that runs it (here it proves the problem infeasible) allocates nothing either.
+TEST(RiccatiNoAllocation, SolvesThatRunTheRestorationPhase) {
+  Matrix A(2, 2), B(2, 1);
+  A << 1, 0.1, 0, 1;
+  B << 0, 0.1;
+  const Problem p{make_linear_system("lin", A, B, Box::uniform(2, -1, 1), Box::uniform(1, -1, 1)),
+                  StageCost(Matrix::Identity(2, 2), Matrix::Identity(1, 1))};
+  const Vector x0 = (Vector(2) << 0.9, 0.9).finished();  // the velocity cannot be stopped inside the box
+  RiccatiOcpSolver solver;
+  OcpSolution out;
+  solver.solve_into(p, ZeroTerminalCost(), x0, 10, nullptr, out);
+  ASSERT_EQ(out.status, SolveStatus::kInfeasible);
+  EXPECT_EQ(allocations_in([&] { solver.solve_into(p, ZeroTerminalCost(), x0, 10, nullptr, out); }), 0);
+  EXPECT_EQ(out.status, SolveStatus::kInfeasible);
+  EXPECT_EQ(solver.last_stats().restorations, 1);
 }
 #else
 TEST(RiccatiNoAllocation, SkippedWithoutGlibcOrUnderSanitizers) {
