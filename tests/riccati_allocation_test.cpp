@@ -1,72 +1,23 @@
 // RiccatiOcpSolver::solve_into allocates nothing once it has solved a problem of the same shape: warm-
 // started closed-loop steps (quadratic and learned terminal costs, compiled-in and dynamic sizes), cold
-// solves, and solves that run the restoration phase. Heap allocations are counted by interposing malloc, as
-// in terminal_allocation_test.cpp (glibc only; Eigen allocates through malloc directly). Not under the
-// sanitizers (TCBENCH_SANITIZED), whose allocators replace malloc themselves.
+// solves, and solves that run the restoration phase. Heap allocations are counted by interposing malloc
+// (malloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#include <cstddef>
-
+#include "malloc_counter.hpp"
 #include "tcbench/lqr.hpp"
 #include "tcbench/ocp/riccati_solver.hpp"
 #include "tcbench/systems/catalog.hpp"
 #include "tcbench/systems/linear.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
-#if defined(__GLIBC__) && !defined(TCBENCH_SANITIZED)
-#define TCBENCH_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void __libc_free(void* p);
-}
-
-namespace {
-// Plain globals (not thread_local: TLS initialisation could itself allocate); the counted regions run on
-// the test's thread only.
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, size);
-}
-void free(void* p) noexcept { __libc_free(p); }
-}
-#endif
-
 namespace tcbench {
 namespace {
 
 #ifdef TCBENCH_COUNT_MALLOC
-template <class F>
-long allocations_in(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations;
-}
+using test::allocations_in;
 
-TEST(RiccatiNoAllocation, CounterSeesEigenAllocations) {
-  const long n = allocations_in([] {
-    Vector v(100);
-    v.setZero();
-    EXPECT_EQ(v.sum(), 0.0);
-  });
-  EXPECT_GE(n, 1);
-}
+TEST(RiccatiNoAllocation, CounterSeesEigenAllocations) { test::expect_counter_sees_eigen_allocations(); }
 
 // A few steps of a closed loop; after the first (cold) solve, every warm-started step is counted.
 void expect_allocation_free_loop(const Problem& p, const TerminalCost& terminal, const Vector& x0, int N) {
@@ -118,19 +69,16 @@ TEST(RiccatiNoAllocation, DynamicSizesAndOtherShapes) {
                               (Vector(3) << 1.0, -2.0, 0.5).finished(), 12);
 }
 // The restoration phase's problem, its interior-point method and their workspace are allocated with the
-// shape too: a solve that runs it (here it proves the problem infeasible) allocates nothing either.
+// shape too: a solve that runs it (here it proves the problem locally infeasible, as in
+// riccati_solver_test's fault tests) allocates nothing either.
 TEST(RiccatiNoAllocation, SolvesThatRunTheRestorationPhase) {
-  Matrix A(2, 2), B(2, 1);
-  A << 1, 0.1, 0, 1;
-  B << 0, 0.1;
-  const Problem p{make_linear_system("lin", A, B, Box::uniform(2, -1, 1), Box::uniform(1, -1, 1)),
-                  StageCost(Matrix::Identity(2, 2), Matrix::Identity(1, 1))};
-  const Vector x0 = (Vector(2) << 0.9, 0.9).finished();  // the velocity cannot be stopped inside the box
+  const Problem p = make_problem("chen-allgower");
+  const Vector x0 = (Vector(2) << 1.8, 2.55).finished();  // the state constraints cannot be met
   RiccatiOcpSolver solver;
   OcpSolution out;
-  solver.solve_into(p, ZeroTerminalCost(), x0, 10, nullptr, out);
+  solver.solve_into(p, ZeroTerminalCost(), x0, 20, nullptr, out);
   ASSERT_EQ(out.status, SolveStatus::kInfeasible);
-  EXPECT_EQ(allocations_in([&] { solver.solve_into(p, ZeroTerminalCost(), x0, 10, nullptr, out); }), 0);
+  EXPECT_EQ(allocations_in([&] { solver.solve_into(p, ZeroTerminalCost(), x0, 20, nullptr, out); }), 0);
   EXPECT_EQ(out.status, SolveStatus::kInfeasible);
   EXPECT_EQ(solver.last_stats().restorations, 1);
 }

@@ -1,73 +1,51 @@
-// The hot paths of the learned terminal costs do not allocate: BasisTerminalCost value/gradient/Hessian
-// (evaluated inside the OCP solver callbacks, tcbench/terminal/terminal_cost.hpp) and the greedy Newton
-// solve with a prepared workspace. Heap allocations are counted by interposing malloc (glibc only:
-// Eigen allocates through malloc directly, so counting operator new would miss it). Not under the
-// sanitizers (TCBENCH_SANITIZED, set by CMake), whose allocators replace malloc themselves.
+// The costs' hot paths do not allocate: the stage cost and the quadratic terminal cost (evaluated in every
+// OCP iteration), BasisTerminalCost value/gradient/Hessian (inside the OCP solver callbacks,
+// tcbench/terminal/terminal_cost.hpp) and the greedy Newton solve with a prepared workspace. Heap
+// allocations are counted by interposing malloc (malloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#include <cstddef>
 #include <memory>
 
+#include "malloc_counter.hpp"
 #include "tcbench/basis.hpp"
 #include "tcbench/lqr.hpp"
+#include "tcbench/quadratic_form.hpp"
 #include "tcbench/systems/catalog.hpp"
 #include "tcbench/terminal/basis_terminal_cost.hpp"
 #include "tcbench/terminal/greedy_policy.hpp"
-
-#if defined(__GLIBC__) && !defined(TCBENCH_SANITIZED)
-#define TCBENCH_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void __libc_free(void* p);
-}
-
-namespace {
-// Plain globals (not thread_local: TLS initialisation could itself allocate); the counted regions
-// run on the test's thread only.
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(p, size);
-}
-void free(void* p) noexcept { __libc_free(p); }
-}
-#endif
+#include "tcbench/terminal/terminal_cost.hpp"
 
 namespace tcbench {
 namespace {
 
 #ifdef TCBENCH_COUNT_MALLOC
-template <class F>
-long allocations_in(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations;
-}
+using test::allocations_in;
 
-TEST(NoAllocation, CounterSeesEigenAllocations) {
-  // The counter itself works: a dynamic Eigen vector allocates.
-  long n = allocations_in([] {
-    Vector v(100);
-    v.setZero();
-    EXPECT_EQ(v.sum(), 0.0);
-  });
-  EXPECT_GE(n, 1);
+TEST(NoAllocation, CounterSeesEigenAllocations) { test::expect_counter_sees_eigen_allocations(); }
+
+TEST(NoAllocation, StageAndQuadraticTerminalCostEvaluation) {
+  const Problem p = make_problem("orbital");
+  const QuadraticTerminalCost V(lqr_at_origin(p).P);
+  Vector x(4), u(2), g(4);
+  x << 0.1, -0.05, 0.02, 0.03;
+  u << 0.2, -0.1;
+  Matrix H(4, 4);
+  double l = 0.0, l0 = 0.0, v = 0.0;
+  EXPECT_EQ(allocations_in([&] {
+              l = p.cost.value(x, u);
+              l0 = p.cost.state_part(x);
+              v = V.value(x);
+              V.gradient(x, g);
+              V.hessian(x, H);
+            }),
+            0);
+  // The same numbers, to the last bit, as the expressions with a heap temporary.
+  EXPECT_EQ(l, x.dot(p.cost.Q() * x) + u.dot(p.cost.R() * u));
+  EXPECT_EQ(l0, x.dot(p.cost.Q() * x));
+  EXPECT_EQ(v, x.dot(V.P() * x));
+  const Vector big = Vector::LinSpaced(kQuadraticFormStackSize + 1, -1.0, 1.0);
+  const Matrix P = Matrix::Identity(big.size(), big.size());
+  EXPECT_DOUBLE_EQ(quadratic_form(P, big), big.squaredNorm());  // beyond the stack size: the heap fallback
 }
 
 TEST(NoAllocation, BasisTerminalCostEvaluation) {
@@ -89,7 +67,6 @@ TEST(NoAllocation, BasisTerminalCostEvaluation) {
 }
 
 TEST(NoAllocation, GreedySolveWithWorkspace) {
-  // Only BasisTerminalCost here: QuadraticTerminalCost::value (x.dot(P * x)) creates an Eigen temporary.
   for (const std::string name : {"linear-orbital", "orbital"}) {
     const Problem p = make_problem(name);
     const Matrix P = lqr_at_origin(p).P;

@@ -4,6 +4,7 @@
 /// Not scaled by the sampling time: models that want a time-scaled cost put it into Q and R.
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/quadratic_form.hpp"
 
 namespace tcbench {
 
@@ -17,11 +18,12 @@ class StageCost {
   [[nodiscard]] int nx() const { return static_cast<int>(Q_.rows()); }
   [[nodiscard]] int nu() const { return static_cast<int>(R_.rows()); }
 
+  /// Allocation-free (quadratic_form.hpp): the OCP solvers evaluate it in every iteration.
   [[nodiscard]] double value(const VectorView& x, const VectorView& u) const {
-    return x.dot(Q_ * x) + u.dot(R_ * u);
+    return quadratic_form(Q_, x) + quadratic_form(R_, u);
   }
   /// l_min(x) = min_u l(x, u) = l(x, 0) = x'Qx.
-  [[nodiscard]] double state_part(const VectorView& x) const { return x.dot(Q_ * x); }
+  [[nodiscard]] double state_part(const VectorView& x) const { return quadratic_form(Q_, x); }
   /// Gradients: dl/dx = 2Qx, dl/du = 2Ru.
   void gradient(const VectorView& x, const VectorView& u, VectorOut gx, VectorOut gu) const {
     gx.noalias() = 2.0 * (Q_ * x);

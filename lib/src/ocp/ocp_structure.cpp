@@ -22,25 +22,19 @@ class StagedOcp final : public OcpStructure {
         sigma_(layout.horizon * layout.nb()),
         Q_(layout.nx, layout.nx),
         R_(layout.nu, layout.nu),
-        P_terminal_(layout.nx, layout.nx),
         x0_(layout.nx),
-        fx_(layout.nx),
-        tx_(layout.nx),
-        tu_(layout.nu) {}
+        fx_(layout.nx) {}
 
   [[nodiscard]] int num_variables() const override { return lay_.horizon * lay_.nb(); }
   [[nodiscard]] int num_constraints() const override { return lay_.horizon * lay_.nx; }
 
   void bind(const Problem& problem, const TerminalCost& terminal, const VectorView& x0) override {
     system_ = problem.system.get();
+    cost_ = &problem.cost;
     terminal_ = &terminal;
     Q_ = problem.cost.Q();
     R_ = problem.cost.R();
     x0_ = x0;
-    // QuadraticTerminalCost::value builds an Eigen temporary (it allocates); evaluate x'Px here instead.
-    const auto* quadratic = dynamic_cast<const QuadraticTerminalCost*>(&terminal);
-    quadratic_terminal_ = quadratic != nullptr;
-    if (quadratic_terminal_) P_terminal_ = quadratic->P();
   }
 
   bool values(const Vector& z, Vector& g, double& objective) override {
@@ -50,9 +44,9 @@ class StagedOcp final : public OcpStructure {
       const auto u = input(z, k);
       system_->step(x, u, fx_);
       g.template segment<NX>(lay_.g_index(k), lay_.nx) = fx_ - state(z, k + 1);
-      total += stage_cost(x, u);
+      total += cost_->value(x, u);
     }
-    objective = total + terminal_value(state(z, lay_.horizon));
+    objective = total + terminal_->value(state(z, lay_.horizon));
     return std::isfinite(objective) && g.allFinite();
   }
 
@@ -66,12 +60,12 @@ class StagedOcp final : public OcpStructure {
       system_->linearize(x, u, fx_, s.A, s.B);
       finite = finite && s.A.allFinite() && s.B.allFinite();
       g.template segment<NX>(lay_.g_index(k), lay_.nx) = fx_ - state(z, k + 1);
-      total += stage_cost(x, u);
+      total += cost_->value(x, u);
       gradient.template segment<NU>(lay_.u_index(k), lay_.nu).noalias() = 2.0 * (R_ * u);
       if (k > 0) gradient.template segment<NX>(lay_.x_index(k), lay_.nx).noalias() = 2.0 * (Q_ * x);
     }
     const auto xN = state(z, lay_.horizon);
-    objective = total + terminal_value(xN);
+    objective = total + terminal_->value(xN);
     terminal_->gradient(xN, gradient.segment(lay_.x_index(lay_.horizon), lay_.nx));
     return finite && std::isfinite(objective) && g.allFinite() && gradient.allFinite();
   }
@@ -168,32 +162,17 @@ class StagedOcp final : public OcpStructure {
   }
   Eigen::Map<const VecU> input(const Vector& z, int k) const { return {z.data() + lay_.u_index(k), lay_.nu}; }
 
-  // x'Qx + u'Ru through fixed-size workspace (StageCost::value would allocate a temporary).
-  double stage_cost(const Eigen::Map<const VecX>& x, const Eigen::Map<const VecU>& u) {
-    tx_.noalias() = Q_ * x;
-    tu_.noalias() = R_ * u;
-    return x.dot(tx_) + u.dot(tu_);
-  }
-
-  double terminal_value(const Eigen::Map<const VecX>& x) {
-    if (!quadratic_terminal_) return terminal_->value(x);
-    tx_.noalias() = P_terminal_ * x;
-    return x.dot(tx_);
-  }
-
   StageLayout lay_;
   Kkt kkt_;
   const System* system_ = nullptr;
+  const StageCost* cost_ = nullptr;
   const TerminalCost* terminal_ = nullptr;
-  bool quadratic_terminal_ = false;
   Vector sigma_;  // of the last factorisation
   double delta_ = 0.0;
   bool identity_ = false;
   MatX Q_;
   MatU R_;
-  MatX P_terminal_;
-  VecX x0_, fx_, tx_;
-  VecU tu_;
+  VecX x0_, fx_;
 };
 
 }  // namespace

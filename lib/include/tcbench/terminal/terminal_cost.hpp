@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/quadratic_form.hpp"
 
 namespace tcbench {
 
@@ -38,7 +39,7 @@ class ZeroTerminalCost final : public TerminalCost {
 class QuadraticTerminalCost final : public TerminalCost {
  public:
   explicit QuadraticTerminalCost(Matrix P) : P_(std::move(P)) {}
-  [[nodiscard]] double value(const VectorView& x) const override { return x.dot(P_ * x); }
+  [[nodiscard]] double value(const VectorView& x) const override { return quadratic_form(P_, x); }
   void gradient(const VectorView& x, VectorOut g) const override { g.noalias() = 2.0 * (P_ * x); }
   void hessian(const VectorView&, MatrixOut H) const override { H = 2.0 * P_; }
   [[nodiscard]] std::string describe() const override { return "x'Px"; }
