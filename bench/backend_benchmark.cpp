@@ -13,11 +13,12 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "bench_problems.hpp"
-#include "tcbench/ocp/ipopt_solver.hpp"
+#include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/ocp/riccati_solver.hpp"
 
 namespace {
@@ -30,8 +31,9 @@ using tcbench::bench::trained;
 constexpr int kLoopSteps = 150;  // ClosedLoopSettings' default
 
 std::unique_ptr<OcpSolver> make_backend(const std::string& backend) {
-  if (backend == "ipopt") return std::make_unique<IpoptOcpSolver>();
-  return std::make_unique<RiccatiOcpSolver>();
+  SolverSettings settings;
+  settings.backend = parse_ocp_backend(backend).value();
+  return make_ocp_solver(settings);
 }
 
 struct RecordedStep {
@@ -85,10 +87,10 @@ void BM_ClosedLoopStep(benchmark::State& state, const std::string& backend, cons
 }
 
 const bool registered = [] {
-  for (const std::string backend : {"ipopt", "riccati"}) {
+  for (const std::string_view backend : kOcpBackendNames.names) {
     for (const std::string strategy : {"lqr", "avi"}) {
-      benchmark::RegisterBenchmark(("BM_ClosedLoopStep/" + backend + "/" + strategy).c_str(),
-                                   BM_ClosedLoopStep, backend, strategy)
+      benchmark::RegisterBenchmark(("BM_ClosedLoopStep/" + std::string(backend) + "/" + strategy).c_str(),
+                                   BM_ClosedLoopStep, std::string(backend), strategy)
           ->Arg(10)
           ->Arg(40)
           ->Arg(100)

@@ -12,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "tcbench/error.hpp"
@@ -129,7 +130,9 @@ TEST(Environment, CollectsAndRoundTrips) {
   EnvironmentOptions options;
   options.source_dir = TCBENCH_SOURCE_DIR;
   options.build_type = "Debug";
-  const Environment e = collect_environment(3, "parallel", options);
+  Environment e = collect_environment(3, "parallel", options);
+  EXPECT_TRUE(e.backends.empty()) << "the sweeper sets them";
+  e.backends = {"ipopt", "riccati"};
   EXPECT_EQ(e.threads, 3);
   EXPECT_EQ(e.timing_mode, "parallel");
   EXPECT_EQ(e.build_type, "Debug");
@@ -150,6 +153,7 @@ TEST(Environment, CollectsAndRoundTrips) {
 
   const nlohmann::json j = e;
   EXPECT_EQ(j.at("threads"), 3);
+  EXPECT_EQ(j.at("backends"), nlohmann::json::array({"ipopt", "riccati"}));
   EXPECT_EQ(j.get<Environment>(), e);
 
   TempDir dir("env");
@@ -182,6 +186,7 @@ TEST(Environment, FromJsonIsTolerantButTyped) {
     EXPECT_STREQ(err.what(), "environment: 'threads' must be an integer");
   }
   EXPECT_THROW((void)nlohmann::json::parse("[1]").get<Environment>(), Error);
+  EXPECT_THROW((void)nlohmann::json::parse(R"({"backends": "ipopt"})").get<Environment>(), Error);
   TempDir dir("badjson");
   write_file(dir.path() / "environment.json", "{ not json");
   try {
@@ -304,7 +309,8 @@ TEST(Plots, RendersSvgWhenGnuplotExists) {
 // --- write_report ---------------------------------------------------------------------------
 
 constexpr const char* kResultsHeader =
-    "scenario_id,system,terminal,strategy,solver_profile,horizon,x0_index,x0_1,x0_2,steps,status,converged,"
+    "scenario_id,system,terminal,strategy,solver_profile,backend,horizon,x0_index,x0_1,x0_2,steps,status,"
+    "converged,"
     "closed_loop_cost,v_inf,v_inf_status,cost_ratio,first_converged_step,final_state_norm,"
     "max_constraint_violation,solver_failures,ipopt_iterations_median,message,solve_time_median_s,"
     "solve_time_p95_s,solve_cpu_median_s,mumps_wait_s,scenario_wall_s\n";
@@ -315,13 +321,15 @@ struct Fixture {
 
 std::string result_row(const std::string& id, const std::string& terminal, int n, int x0,
                        const std::string& status, const std::string& ratio, const std::string& message,
-                       const std::string& t_median = "0.002", const std::string& t_p95 = "0.004") {
+                       const std::string& t_median = "0.002", const std::string& t_p95 = "0.004",
+                       const std::string& backend = "ipopt") {
   const bool ok = status == "converged";
   return csv_line({id,
                    "lin",
                    terminal,
                    terminal == "lqr" ? "lqr" : "zero",
                    "default",
+                   backend,
                    std::to_string(n),
                    std::to_string(x0),
                    x0 == 0 ? "1" : "-1",
@@ -404,6 +412,28 @@ ReportOptions no_plots() {
   return o;
 }
 
+// Rows solved by another back end than Ipopt: the strategies and failures tables name it, and the
+// environment lists the run's back ends. (The Ipopt rows above show neither column.)
+TEST(Report, NamesTheBackEndOfRowsNotSolvedByIpopt) {
+  TempDir dir("backend");
+  std::vector<std::string> rows;
+  for (const auto& [id, terminal, status] : {std::tuple{"00000000000000c1", "lqr", "converged"},
+                                             std::tuple{"00000000000000c2", "zero", "not_converged"}}) {
+    rows.push_back(result_row(id, terminal, 5, 0, status, "1.25", "", "0.002", "0.004", "riccati"));
+  }
+  write_fixture(dir.path(), rows);
+  Environment env = read_environment_file((dir.path() / "environment.json").string());
+  env.backends = {"riccati"};
+  write_environment_file((dir.path() / "environment.json").string(), env);
+  write_report(dir.path().string(), no_plots());
+  const std::string s = squash(read_file(dir.path() / "report.md"));
+  EXPECT_NE(s.find("| terminal | strategy | back end | theoretical N |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `lqr` | `lqr` | `riccati` | 4 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `00000000000000c2` | `zero` | `riccati` | 5 | 0 | `not_converged` |"),
+            std::string::npos);
+  EXPECT_NE(s.find("| OCP back ends | `riccati` |"), std::string::npos);
+}
+
 TEST(Report, TablesFailuresAndEnvironment) {
   TempDir dir("tables");
   write_fixture(dir.path(), fixture_rows());
@@ -455,6 +485,7 @@ TEST(Report, TablesFailuresAndEnvironment) {
             std::string::npos)
       << s;
   EXPECT_EQ(s.find("| `00000000000000a1` |"), std::string::npos);
+  EXPECT_EQ(s.find("back end"), std::string::npos) << "Ipopt rows need no back-end column";
   // Plots disabled: said once, nothing embedded, nothing written.
   EXPECT_NE(md.find("Plots: not rendered (plotting disabled); the report is otherwise complete."),
             std::string::npos);

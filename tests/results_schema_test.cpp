@@ -20,6 +20,7 @@ ResultRecord sample_record() {
   r.terminal = "lqr, tuned";  // a comma: quoted in the file
   r.strategy = "lqr";
   r.solver_profile = "default";
+  r.backend = "riccati";
   r.horizon = 10;
   r.x0_index = 1;
   r.x0 = {0.4, -0.4};
@@ -56,6 +57,7 @@ TEST(ResultsSchema, ColumnsAreTheDocumentedOnes) {
                                           "terminal",
                                           "strategy",
                                           "solver_profile",
+                                          "backend",
                                           "horizon",
                                           "x0_index",
                                           "x0_1",

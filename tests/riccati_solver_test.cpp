@@ -1,11 +1,8 @@
 // RiccatiOcpSolver against closed forms and against the Ipopt back end: linear-quadratic problems vs. the
 // finite-horizon Riccati recursion computed here, every catalog system vs. IpoptOcpSolver (status,
-// objective, KKT residual), closed loops with both back ends, faults as statuses, the iterate's sign
-// conventions, and parallel solves bit-identical to serial ones.
+// objective, KKT residual), closed loops with both back ends, faults as statuses, and the iterate's sign
+// conventions. (Parallel solves equal serial ones on both back ends: concurrency_test.cpp.)
 #include <gtest/gtest.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -453,56 +450,6 @@ TEST(RiccatiFaults, RestorationPhaseRecoversFromABadWarmStart) {
   ASSERT_EQ(b.status, SolveStatus::kSuccess);
   EXPECT_EQ(riccati.last_stats().restorations, 1);
   EXPECT_LE(relative_difference(b.objective, a.objective), 1e-8);
-}
-
-// ---------------------------------------------------------------------------------------------------
-// Thread safety: solves from two TBB threads equal serial solves bit for bit.
-
-struct Outcome {
-  SolveStatus status;
-  double objective;
-  Matrix u;
-  int iterations;
-};
-
-TEST(RiccatiConcurrency, ParallelSolvesEqualSerialSolves) {
-  constexpr int kSolves = 120;
-  const Problem p = make_problem("orbital");
-  const QuadraticTerminalCost terminal(lqr_at_origin(p).P);
-  auto solve = [&](RiccatiOcpSolver& solver, int i) {
-    const int N = 5 + (i % 4) * 10;  // several shapes, so workspaces are rebuilt and reused
-    const Vector x0 = vec({0.35 * std::sin(1.0 + i), 0.35 * std::cos(2.0 * i), 0.1 * std::sin(0.5 * i),
-                           0.1 * std::cos(3.0 + i)});
-    const OcpSolution cold = solver.solve(p, terminal, x0, N);
-    const PrimalDual warm = shift_warm_start(cold, *p.system);
-    const OcpSolution s = solver.solve(p, terminal, cold.x.col(1), N, &warm);
-    return Outcome{s.status, s.objective + cold.objective, s.u, s.iterations};
-  };
-  std::vector<Outcome> serial;
-  {
-    RiccatiOcpSolver solver;
-    for (int i = 0; i < kSolves; ++i) serial.push_back(solve(solver, i));
-  }
-  std::vector<Outcome> parallel(kSolves);
-  tbb::task_arena arena(2);
-  arena.execute([&] {
-    tbb::enumerable_thread_specific<std::unique_ptr<RiccatiOcpSolver>> solvers;
-    tbb::parallel_for(0, kSolves, [&](int i) {
-      auto& solver = solvers.local();
-      if (!solver) solver = std::make_unique<RiccatiOcpSolver>();
-      parallel[static_cast<std::size_t>(i)] = solve(*solver, i);
-    });
-  });
-  for (int i = 0; i < kSolves; ++i) {
-    const auto& a = serial[static_cast<std::size_t>(i)];
-    const auto& b = parallel[static_cast<std::size_t>(i)];
-    ASSERT_EQ(a.status, SolveStatus::kSuccess) << "solve " << i;
-    ASSERT_EQ(a.status, b.status) << "solve " << i;
-    EXPECT_EQ(a.objective, b.objective) << "solve " << i;  // bitwise
-    EXPECT_EQ(a.iterations, b.iterations) << "solve " << i;
-    ASSERT_EQ(a.u.cols(), b.u.cols());
-    EXPECT_EQ((a.u - b.u).cwiseAbs().maxCoeff(), 0.0) << "solve " << i;
-  }
 }
 
 }  // namespace

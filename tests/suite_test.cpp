@@ -1175,6 +1175,51 @@ TEST(ScenarioIds, ContentChangesChangeTheIds) {
   EXPECT_EQ(variant("name = \"grid\"", "name = \"renamed\""), base);
 }
 
+// The back end is a profile setting; only a non-default one enters the ids, so that suites written before
+// back ends keep theirs.
+TEST(ScenarioIds, OnlyANonDefaultBackEndEntersTheIds) {
+  const auto with_loose = [&](std::string_view extra) {
+    std::string text(kGrid);
+    text.replace(text.find("[solver.loose]\n"), 15, "[solver.loose]\n" + std::string(extra));
+    return parse_suite_string(text, "b.toml");
+  };
+  const auto base = ids_of(expand(parse_suite_string(kGrid, "a.toml")));
+  EXPECT_EQ(ids_of(expand(with_loose("backend = \"ipopt\"\n"))), base);
+  const SuiteSpec riccati = with_loose("backend = \"riccati\"\n");
+  EXPECT_EQ(riccati.find_solver_profile("loose")->settings.backend, OcpBackend::kRiccati);
+  EXPECT_EQ(riccati.find_solver_profile("default")->settings.backend, OcpBackend::kIpopt);
+  const auto scenarios = expand(riccati);
+  std::vector<std::string> common;
+  const auto ids = ids_of(scenarios);
+  std::set_intersection(base.begin(), base.end(), ids.begin(), ids.end(), std::back_inserter(common));
+  EXPECT_EQ(common.size(), base.size() / 2U);  // the default profile's
+  for (const auto& sc : scenarios) {
+    EXPECT_EQ(scenario_canonical_text(sc).find("solver.backend=riccati\n") != std::string::npos,
+              sc.solver_profile == "loose");
+  }
+}
+
+TEST(SuiteErrors, BackEnds) {
+  const std::string head = "[suite]\nname = \"t\"\n[solver.fast]\n";
+  const std::string riccati = head + "backend = \"riccati\"\n";
+  const std::string ipopt_only =
+      " configures the Ipopt back end only; this profile has backend = \"riccati\" (remove the key, or use "
+      "backend = \"ipopt\")";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {head + "backend = \"ricati\"\n",
+       "t.toml:4:11: 'solver.fast.backend' must be one of ipopt, riccati, got 'ricati' (did you mean "
+       "'riccati'?)"},
+      {riccati + "mumps_scaling = false\n",
+       "t.toml:5:17: solver profile 'fast': 'mumps_scaling'" + ipopt_only},
+      {riccati + "ipopt = { max_soc = 2 }\n", "t.toml:5:9: solver profile 'fast': 'ipopt'" + ipopt_only},
+      {riccati + "mu_strategy = \"adaptive\"\n",
+       "t.toml:5:15: solver profile 'fast': mu_strategy must be 'monotone' with backend 'riccati' (its "
+       "barrier "
+       "update is monotone), got 'adaptive'"},
+  };
+  for (const auto& [text, message] : cases) EXPECT_EQ(parse_error(text), message) << text;
+}
+
 TEST(ScenarioIds, CanonicalTextAndHash) {
   // FNV-1a 64 reference values.
   EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);

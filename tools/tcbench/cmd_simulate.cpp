@@ -11,6 +11,7 @@
 #include "tcbench/error.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/reference.hpp"
+#include "tcbench/spelling.hpp"
 #include "tcbench/sweep/scenario_runner.hpp"
 #include "tcbench/systems/catalog.hpp"
 
@@ -25,6 +26,7 @@ struct SimulateArgs : ProblemArgs {
   double convergence_tol = 1e-3;
   int reference_horizon = 300;
   bool no_warm_start = false;
+  std::string backend{to_string(kDefaultOcpBackend)};
   std::vector<std::string> ipopt_options;
 };
 
@@ -79,6 +81,7 @@ nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const 
   j["convergence_tol"] = a.convergence_tol;
   j["reference_horizon"] = a.reference_horizon;
   j["warm_start"] = loop.warm_start;
+  j["backend"] = r.backend;
   return j;
 }
 
@@ -86,6 +89,7 @@ void print_outcome(const SimulateArgs& a, const ResultRecord& r) {
   fmt::print("{} with terminal '{}' at N = {} from x0 = [{}], {} steps\n", a.system, a.terminal, a.horizon,
              fmt::join(r.x0, ", "), a.steps);
   fmt::print("  status            {}{}\n", to_string(r.status), r.converged ? " (converged)" : "");
+  fmt::print("  OCP back end      {}\n", r.backend);
   fmt::print("  closed-loop cost  {:.6f}\n", r.closed_loop_cost);
   if (std::isfinite(r.v_inf)) {
     fmt::print("  V_inf (N={})     {:.6f}\n", a.reference_horizon, r.v_inf);
@@ -103,6 +107,27 @@ void print_outcome(const SimulateArgs& a, const ResultRecord& r) {
       "median\n",
       1e3 * r.solve_time_median_s, 1e3 * r.solve_time_p95_s, 1e3 * r.solve_cpu_median_s,
       r.ipopt_iterations_median);
+}
+
+// --backend and --ipopt as solver settings; a usage error names the flag.
+SolverSettings simulate_solver_settings(const SimulateArgs& a) {
+  SolverSettings s;
+  const auto backend = parse_ocp_backend(a.backend);
+  if (!backend) {
+    const std::vector<std::string> names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
+    const auto best = closest_name(a.backend, names);
+    throw UsageError(fmt::format("--backend must be one of {}, got '{}'{}", fmt::join(names, ", "), a.backend,
+                                 best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
+  }
+  s.backend = *backend;
+  for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt")) {
+    if (auto problem_text = ipopt_option_problem(k, v)) throw UsageError("--ipopt: " + *problem_text);
+    s.ipopt_options[k] = v;
+  }
+  if (s.backend != OcpBackend::kIpopt && !s.ipopt_options.empty()) {
+    throw UsageError(fmt::format("--ipopt sets Ipopt options, which --backend {} does not use", a.backend));
+  }
+  return s;
 }
 
 int run_simulate(const SimulateArgs& a) {
@@ -131,15 +156,12 @@ int run_simulate(const SimulateArgs& a) {
   if (auto msg = loop.validate()) throw UsageError(*msg);
 
   // Checked before training, which can take seconds.
-  SolverSettings solver_settings;
-  for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt")) {
-    if (auto problem_text = ipopt_option_problem(k, v)) throw UsageError("--ipopt: " + *problem_text);
-    solver_settings.ipopt_options[k] = v;
-  }
+  const SolverSettings solver_settings = simulate_solver_settings(a);
   ReferenceSettings reference;
   reference.horizon = a.reference_horizon;
   const Scenario scenario = simulated_scenario(a, problem, x0, solver_settings, loop, reference);
-  IpoptOcpSolver solver(scenario.solver);
+  const auto owned_solver = make_ocp_solver(scenario.solver);
+  OcpSolver& solver = *owned_solver;
   const TrainedTerminal trained = strategy->train(problem);
   const ReferenceResult ref = infinite_horizon_cost(problem, solver, x0, scenario.reference);
   const ScenarioOutcome out = run_scenario(scenario, problem, *trained.cost, solver, ref);
@@ -166,6 +188,7 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option("--reference-horizon", args->reference_horizon, "Horizon of the V_inf solve")
       ->capture_default_str();
   cmd->add_flag("--no-warm-start", args->no_warm_start, "Solve every step from a cold start");
+  cmd->add_option("--backend", args->backend, "OCP back end: ipopt or riccati")->capture_default_str();
   cmd->add_option("--ipopt", args->ipopt_options,
                   "Ipopt option key=value for the closed-loop solves (repeatable)");
   return [args] { return run_simulate(*args); };

@@ -20,8 +20,8 @@ const std::vector<TableColumn<R>>& result_columns_before_x0() {
   static const std::vector<TableColumn<R>> columns =
       columns_of(column(kScenarioIdColumn, &R::scenario_id, true), column("system", &R::system, true),
                  column("terminal", &R::terminal, true), column("strategy", &R::strategy),
-                 column("solver_profile", &R::solver_profile), column("horizon", &R::horizon, true),
-                 column("x0_index", &R::x0_index, true));
+                 column("solver_profile", &R::solver_profile), column(kBackendColumn, &R::backend),
+                 column("horizon", &R::horizon, true), column("x0_index", &R::x0_index, true));
   return columns;
 }
 
@@ -33,9 +33,8 @@ const std::vector<TableColumn<R>>& result_columns_after_x0() {
       column("first_converged_step", &R::first_converged_step),
       column("final_state_norm", &R::final_state_norm),
       column("max_constraint_violation", &R::max_constraint_violation),
-      column("solver_failures", &R::solver_failures),
-      column("ipopt_iterations_median", &R::ipopt_iterations_median), column("message", &R::message),
-      column("solve_time_median_s", &R::solve_time_median_s),
+      column("solver_failures", &R::solver_failures), column(kIterationsColumn, &R::ipopt_iterations_median),
+      column("message", &R::message), column("solve_time_median_s", &R::solve_time_median_s),
       column("solve_time_p95_s", &R::solve_time_p95_s), column("solve_cpu_median_s", &R::solve_cpu_median_s),
       column("mumps_wait_s", &R::mumps_wait_s), column("scenario_wall_s", &R::scenario_wall_s));
   return columns;

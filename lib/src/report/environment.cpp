@@ -5,6 +5,7 @@
 #include <sys/utsname.h>
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstdio>
@@ -133,6 +134,16 @@ void read_int(const nlohmann::json& j, const char* key, Int& out) {
   out = static_cast<Int>(v);
 }
 
+void read_strings(const nlohmann::json& j, const char* key, std::vector<std::string>& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  const auto is_string = [](const nlohmann::json& e) { return e.is_string(); };
+  if (!it->is_array() || !std::all_of(it->begin(), it->end(), is_string)) {
+    throw Error(fmt::format("'{}' must be an array of strings", key));
+  }
+  out = it->get<std::vector<std::string>>();
+}
+
 Environment parse_environment(const nlohmann::json& j) {
   if (!j.is_object()) throw Error("an environment manifest must be a JSON object");
   Environment e;
@@ -154,6 +165,7 @@ Environment parse_environment(const nlohmann::json& j) {
   read_string(j, "os_release", e.os_release);
   read_int(j, "threads", e.threads);
   read_string(j, "timing_mode", e.timing_mode);
+  read_strings(j, "backends", e.backends);
   return e;
 }
 
@@ -246,6 +258,7 @@ void to_json(nlohmann::json& j, const Environment& e) {
       {"os_release", e.os_release},
       {"threads", e.threads},
       {"timing_mode", e.timing_mode},
+      {"backends", e.backends},
   };
 }
 

@@ -1,5 +1,6 @@
 // The sections about the run as a whole: the environment and the suite.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 
@@ -68,6 +69,11 @@ MarkdownTable environment_table(const Environment& e) {
   t.add_row({"OS", os});
   t.add_row({"threads", fmt::format("{}", e.threads)});
   t.add_row({"timing mode", code_or_na(e.timing_mode)});
+  if (!e.backends.empty()) {
+    std::vector<std::string> names;
+    for (const auto& b : e.backends) names.push_back(markdown_code(b));
+    t.add_row({"OCP back ends", fmt::format("{}", fmt::join(names, ", "))});
+  }
   return t;
 }
 

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "report/report_sections.hpp"
+#include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/report/markdown.hpp"
 
 namespace tcbench::detail {
@@ -13,9 +14,21 @@ namespace {
 
 bool is_converged(const ResultRecord* r) { return r->status == ScenarioStatus::kConverged; }
 
-std::vector<MarkdownColumn> strategy_columns(bool with_profile, std::optional<int> n_star) {
+// The OCP back end of a row, shown where some row of the system was not solved by Ipopt.
+bool shows_backend(const std::vector<Group>& groups) {
+  for (const auto& g : groups) {
+    for (const ResultRecord* r : g.rows) {
+      if (!r->backend.empty() && r->backend != to_string(OcpBackend::kIpopt)) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<MarkdownColumn> strategy_columns(bool with_profile, bool with_backend,
+                                             std::optional<int> n_star) {
   std::vector<MarkdownColumn> columns{{"terminal"}, {"strategy"}};
   if (with_profile) columns.push_back({"solver profile"});
+  if (with_backend) columns.push_back({"back end"});
   const std::string ratio_header = n_star ? fmt::format("cost ratio (N = {})", *n_star) : "cost ratio";
   for (const auto& col : std::vector<MarkdownColumn>{{"theoretical N", Align::kRight},
                                                      {"empirical N", Align::kRight},
@@ -31,9 +44,11 @@ std::vector<MarkdownColumn> strategy_columns(bool with_profile, std::optional<in
 }
 
 std::vector<std::string> strategy_row(const Group& g, const HorizonRecord* h, bool with_profile,
-                                      std::optional<int> n_star) {
+                                      bool with_backend, std::optional<int> n_star) {
   std::vector<std::string> row{markdown_code(g.terminal), code_or_na(g.strategy)};
   if (with_profile) row.push_back(code_or_na(g.profile));
+  if (with_backend)
+    row.push_back(g.rows.empty() ? std::string(kNotAvailable) : code_or_na(g.rows[0]->backend));
   row.push_back(format_cell(h ? as_optional(h->theoretical_horizon) : std::nullopt, NumberKind::kInteger));
   row.push_back(format_cell(h ? as_optional(h->empirical_min_horizon) : std::nullopt, NumberKind::kInteger));
   row.push_back(format_cell(h ? as_optional(h->raw_min_horizon) : std::nullopt, NumberKind::kInteger));
@@ -55,10 +70,12 @@ std::vector<std::string> strategy_row(const Group& g, const HorizonRecord* h, bo
 
 std::string strategies_table(const ReportContext& c, const std::string& system,
                              const std::vector<Group>& groups, bool with_profile, std::optional<int> n_star) {
-  MarkdownTable table(strategy_columns(with_profile, n_star));
+  const bool with_backend = shows_backend(groups);
+  MarkdownTable table(strategy_columns(with_profile, with_backend, n_star));
   for (const auto& g : groups) {
     const auto h = c.in.horizons.find({system, g.terminal});
-    table.add_row(strategy_row(g, h == c.in.horizons.end() ? nullptr : &h->second, with_profile, n_star));
+    table.add_row(
+        strategy_row(g, h == c.in.horizons.end() ? nullptr : &h->second, with_profile, with_backend, n_star));
   }
   std::string out = "### Strategies\n\n" + table.render() + "\n";
   if (n_star) {
@@ -235,8 +252,10 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
         std::any_of(groups.begin(), groups.end(), [](const Group& g) { return !g.rows.empty(); });
     return out + (any ? "None: every scenario converged.\n\n" : "No scenarios for this system.\n\n");
   }
+  const bool with_backend = shows_backend(groups);
   std::vector<MarkdownColumn> columns{{"scenario"}, {"terminal"}};
   if (with_profile) columns.push_back({"solver profile"});
+  if (with_backend) columns.push_back({"back end"});
   for (const auto& col :
        std::vector<MarkdownColumn>{{"N", Align::kRight}, {"x0", Align::kRight}, {"status"}, {"message"}}) {
     columns.push_back(col);
@@ -245,6 +264,7 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
   for (const ResultRecord* r : failures) {
     std::vector<std::string> row{markdown_code(r->scenario_id), markdown_code(r->terminal)};
     if (with_profile) row.push_back(code_or_na(r->solver_profile));
+    if (with_backend) row.push_back(code_or_na(r->backend));
     row.push_back(fmt::format("{}", r->horizon));
     row.push_back(fmt::format("{}", r->x0_index));
     row.push_back(markdown_code(to_string(r->status)));

@@ -60,6 +60,9 @@ std::string canonical_terminal(const std::string& name, const StrategyOptions& o
 
 std::string canonical_solver(const SolverSettings& s) {
   std::string out;
+  // Only a back end other than the default enters, so that the ids of every suite written before back
+  // ends could be chosen stay as they were.
+  if (s.backend != kDefaultOcpBackend) out += fmt::format("solver.backend={}\n", to_string(s.backend));
   out += fmt::format("solver.tol={}\n", canonical_double(s.tol));
   out += fmt::format("solver.acceptable_tol={}\n", canonical_double(s.acceptable_tol));
   out += fmt::format("solver.max_iter={}\n", s.max_iter);

@@ -12,14 +12,36 @@
 namespace tcbench::detail {
 namespace {
 
+[[nodiscard]] OcpBackend parse_backend(const TomlReader& r, const toml::node& n, const std::string& path) {
+  const Names names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
+  return *parse_ocp_backend(r.expect_choice(n, path, names));
+}
+
+// Keys that configure only Ipopt and MUMPS are an error in a profile of another back end even at their
+// default values, since they would do nothing. (mu_strategy = "monotone" is what that back end does;
+// "adaptive" is refused by SolverSettings::validate.)
+void check_no_ipopt_keys(const TomlReader& r, const toml::table& t, const std::string& name,
+                         OcpBackend backend) {
+  for (const char* key :
+       {"print_level", "reuse_structure", "min_refinement_steps", "mumps_scaling", "ipopt"}) {
+    if (const auto* n = t.get(key)) {
+      r.fail(r.at(*n),
+             fmt::format("solver profile '{}': '{}' configures the Ipopt back end only; this profile "
+                         "has backend = \"{}\" (remove the key, or use backend = \"ipopt\")",
+                         name, key, to_string(backend)));
+    }
+  }
+}
+
 [[nodiscard]] SolverProfile parse_profile(const TomlReader& r, const toml::table& t, const std::string& name,
                                           const std::string& path) {
   r.check_keys(t, path,
-               {"tol", "acceptable_tol", "max_iter", "max_cpu_time", "mu_strategy", "print_level",
+               {"backend", "tol", "acceptable_tol", "max_iter", "max_cpu_time", "mu_strategy", "print_level",
                 "warm_start_mu_init", "warm_start_bound_push", "reuse_structure", "min_refinement_steps",
                 "mumps_scaling", "ipopt"});
   SolverProfile p{name, SolverSettings{}, r.at(t)};
   SolverSettings& s = p.settings;
+  if (const auto* n = t.get("backend")) s.backend = parse_backend(r, *n, child(path, "backend"));
   if (const auto* n = t.get("tol")) s.tol = r.expect_number(*n, child(path, "tol"));
   if (const auto* n = t.get("acceptable_tol"))
     s.acceptable_tol = r.expect_number(*n, child(path, "acceptable_tol"));
@@ -66,6 +88,7 @@ namespace {
       }
     }
   }
+  if (s.backend != OcpBackend::kIpopt) check_no_ipopt_keys(r, t, name, s.backend);
   if (auto msg = s.validate()) {
     // SolverSettings::validate names the field first ("tol must be positive, ..."): point at it.
     const std::string field = msg->substr(0, msg->find(' '));

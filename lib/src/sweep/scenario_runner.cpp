@@ -15,6 +15,7 @@ ResultRecord scenario_record(const Scenario& s) {
   r.terminal = s.terminal_label;
   r.strategy = s.terminal_name;
   r.solver_profile = s.solver_profile;
+  r.backend = std::string(to_string(s.solver.backend));
   r.horizon = s.horizon;
   r.x0_index = s.x0_index;
   r.x0.assign(s.x0.data(), s.x0.data() + s.x0.size());

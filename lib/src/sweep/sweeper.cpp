@@ -19,7 +19,7 @@
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/io/trajectory_csv.hpp"
-#include "tcbench/ocp/ipopt_solver.hpp"
+#include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/reference.hpp"
 #include "tcbench/report/environment.hpp"
 #include "tcbench/stopwatch.hpp"
@@ -68,17 +68,18 @@ std::string reference_key(const Scenario& s) {
   return fmt::format("{}|{}|{}|{}", s.system_index, s.x0_index, s.reference.horizon, s.solver_profile);
 }
 
-// One Ipopt solver per thread and solver profile: Ipopt objects are never shared between threads.
+// One solver per thread and solver profile, of the profile's back end: solvers own mutable workspace
+// and are never shared between threads (the Ipopt back end's MUMPS calls take their own lock).
 class ThreadSolvers {
  public:
-  IpoptOcpSolver& for_scenario(const Scenario& s) {
+  OcpSolver& for_scenario(const Scenario& s) {
     auto& slot = solvers_.local()[s.solver_profile];
-    if (!slot) slot = std::make_unique<IpoptOcpSolver>(s.solver);
+    if (!slot) slot = make_ocp_solver(s.solver);
     return *slot;
   }
 
  private:
-  tbb::enumerable_thread_specific<std::map<std::string, std::unique_ptr<IpoptOcpSolver>>> solvers_;
+  tbb::enumerable_thread_specific<std::map<std::string, std::unique_ptr<OcpSolver>>> solvers_;
 };
 
 // Reference costs V_inf of the scenarios to run, one solve per reference_key, in parallel.
@@ -169,6 +170,17 @@ void run_closed_loops(const std::vector<const Scenario*>& todo, const SweepConte
   });
 }
 
+// The back ends of the profiles the suite runs, in their order, each once.
+std::vector<std::string> profile_backends(const SuiteSpec& spec) {
+  std::vector<std::string> out;
+  for (const auto& name : spec.studies.solver_profiles) {
+    const SolverProfile* p = spec.find_solver_profile(name);
+    const std::string backend(to_string(p != nullptr ? p->settings.backend : kDefaultOcpBackend));
+    if (std::find(out.begin(), out.end(), backend) == out.end()) out.push_back(backend);
+  }
+  return out;
+}
+
 // Side files: always rewritten from the full state, so that a resumed run ends up complete.
 void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
                       const SweepSummary& summary) {
@@ -177,8 +189,9 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
   detail::write_quadratic_parts(c.dir / "quadratic_parts.csv", trainings, c.max_nx, c.problems, c.spec);
   if (!c.options.suite_text.empty()) write_file_text(c.dir / "suite.toml", c.options.suite_text);
   if (!c.spec.report.notes_text.empty()) write_file_text(c.dir / "notes.md", c.spec.report.notes_text);
-  const Environment env = collect_environment(summary.threads, summary.timing_mode,
-                                              EnvironmentOptions{c.options.source_dir, c.options.build_type});
+  Environment env = collect_environment(summary.threads, summary.timing_mode,
+                                        EnvironmentOptions{c.options.source_dir, c.options.build_type});
+  env.backends = profile_backends(c.spec);
   write_environment_file((c.dir / "environment.json").string(), env);
 }
 

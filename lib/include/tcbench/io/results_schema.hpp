@@ -63,6 +63,10 @@ inline constexpr double kMissingNumber = std::numeric_limits<double>::quiet_NaN(
 
 /// Name of the first column of results.csv, the key that pairs rows across files.
 inline constexpr std::string_view kScenarioIdColumn = "scenario_id";
+/// Name of the column of the OCP back end (ocp/ocp_backend.hpp) that solved a row.
+inline constexpr std::string_view kBackendColumn = "backend";
+/// Name of the column of the median solver iterations per closed-loop step.
+inline constexpr std::string_view kIterationsColumn = "ipopt_iterations_median";
 
 /// One row of results.csv.
 struct ResultRecord {
@@ -71,6 +75,7 @@ struct ResultRecord {
   std::string terminal;  ///< terminal label
   std::string strategy;  ///< registered strategy behind the label
   std::string solver_profile;
+  std::string backend;  ///< the profile's OCP back end (ocp/ocp_backend.hpp); empty in files without it
   int horizon = 0;
   std::size_t x0_index = 0;
   std::vector<double> x0;

@@ -9,10 +9,12 @@
 /// equality constraints). An OcpSolver owns mutable workspace: use one per thread.
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/ocp/solve_status.hpp"
 #include "tcbench/problem.hpp"
 #include "tcbench/terminal/terminal_cost.hpp"
@@ -41,8 +43,13 @@ struct OcpSolution {
   bool warm_started = false;
 };
 
-/// Solver settings; validate() names the first invalid field.
+/// Solver settings; validate() names the first invalid field. Every field but `backend` configures the
+/// Ipopt back end; the Riccati back end uses `backend`, tol, acceptable_tol, max_iter, max_cpu_time,
+/// warm_start_mu_init and warm_start_bound_push, and validate() refuses the Ipopt-only fields away from
+/// their defaults (and mu_strategy "adaptive") together with it.
 struct SolverSettings {
+  /// Which OcpSolver make_ocp_solver builds.
+  OcpBackend backend = kDefaultOcpBackend;
   double tol = 1e-8;
   double acceptable_tol = 1e-6;
   int max_iter = 500;
@@ -78,6 +85,10 @@ class OcpSolver {
   virtual OcpSolution solve(const Problem& problem, const TerminalCost& terminal, const VectorView& x0,
                             int horizon, const PrimalDual* warm_start = nullptr) = 0;
 };
+
+/// A new solver of `settings.backend` with `settings` (IpoptOcpSolver or RiccatiOcpSolver). Throws
+/// tcbench::Error when the settings are invalid.
+std::unique_ptr<OcpSolver> make_ocp_solver(const SolverSettings& settings);
 
 /// The previous solution shifted by one step: u_j <- u_{j+1}, x_j <- x_{j+1}, multipliers likewise;
 /// the last block repeats the last input and predicts x_N = f(x_N, u_{N-1}).

@@ -20,8 +20,10 @@
 ///     std::thread::hardware_concurrency(); os: uname() "SYSNAME RELEASE MACHINE"; os_release:
 ///     PRETTY_NAME of /etc/os-release.
 ///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode).
+///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -46,6 +48,9 @@ struct Environment {
   std::string os_release;   ///< e.g. "Debian GNU/Linux 12 (bookworm)"
   int threads = 0;          ///< worker threads of the run
   std::string timing_mode;  ///< the sweeper's timing mode (free text, echoed in the report)
+  /// The OCP back ends ("ipopt", "riccati") of the run's solver profiles, in the profiles' order, each
+  /// once; empty in manifests of older runs.
+  std::vector<std::string> backends;
 
   friend bool operator==(const Environment&, const Environment&) = default;
 };
