@@ -116,6 +116,21 @@ struct RiccatiOcpSolver::Impl {
     return s;
   }
 
+  // Ipopt's honor_original_bounds: the final point is projected into the unrelaxed boxes, so that a
+  // solution never violates them by the relaxation (the objective stays that of the unprojected point).
+  void honor_original_bounds(const System& sys, Vector& z) const {
+    const Box& X = sys.state_box();
+    const Box& U = sys.input_box();
+    const int nb = nx + nu;
+    for (int k = 0; k < horizon; ++k) {
+      auto u = z.segment(k * nb, nu);
+      u = u.cwiseMax(U.lower).cwiseMin(U.upper);
+      if (k + 1 == horizon) break;  // x_N is free
+      auto x = z.segment(k * nb + nu, nx);
+      x = x.cwiseMax(X.lower).cwiseMin(X.upper);
+    }
+  }
+
   void fill_trajectories(const VectorView& x0, OcpSolution& out) const {
     const int nb = nx + nu;
     out.x.resize(nx, horizon + 1);
@@ -185,6 +200,7 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
   out.status = s.ip.solve(*s.nlp, s.lower, s.upper, warm, ips, out.iterate, out.objective, s.stats);
   out.iterations = s.stats.iterations;
   out.warm_started = warm;
+  s.honor_original_bounds(*problem.system, out.iterate.z);
   s.fill_trajectories(x0, out);
   out.wall_time_s = watch.wall_s();
   out.cpu_time_s = watch.cpu_s();
