@@ -56,8 +56,8 @@ SolveStatus InteriorPoint::solve(OcpStructure& nlp, const Vector& lower, const V
   // Nothing carries over from an earlier solve: results depend on this solve's inputs only.
   iter_ = 0;
   acceptable_counter_ = 0;
-  tiny_step_flag_ = tiny_step_last_ = in_soft_restoration_ = false;
-  soft_restoration_count_ = 0;
+  tiny_step_flag_ = tiny_step_last_ = false;
+  soft_restoration_.leave();
   delta_w_last_ = 0.0;
   sf_ = 1.0;
   err_ = KktErrors{};
@@ -260,8 +260,7 @@ bool InteriorPoint::update_barrier() {
     }
     if (done && changed) {  // a new barrier problem: a new filter
       filter_.reset();
-      in_soft_restoration_ = false;
-      soft_restoration_count_ = 0;
+      soft_restoration_.leave();
     }
     tiny = false;
   }

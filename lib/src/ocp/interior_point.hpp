@@ -70,6 +70,18 @@ struct KktErrors {
   [[nodiscard]] double barrier_error() const;
 };
 
+/// Ipopt's soft restoration phase: entered when the line search fails, left once a step is acceptable to
+/// the filter, after kMaxSoftRestoIters steps, or with a new barrier problem.
+struct SoftRestoration {
+  bool active = false;
+  int steps = 0;
+
+  void leave() {
+    active = false;
+    steps = 0;
+  }
+};
+
 class InteriorPoint {
  public:
   InteriorPoint();
@@ -160,8 +172,7 @@ class InteriorPoint {
   int acceptable_counter_ = 0;
   bool tiny_step_flag_ = false;
   bool tiny_step_last_ = false;
-  bool in_soft_restoration_ = false;
-  int soft_restoration_count_ = 0;
+  SoftRestoration soft_restoration_;
   KktErrors err_;
 
   // The restoration phase: its problem, its own interior-point method, point and bounds.

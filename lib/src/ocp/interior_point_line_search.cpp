@@ -40,14 +40,11 @@ InteriorPoint::StepOutcome InteriorPoint::line_search(SolveStatus& failure) {
   } else {
     tiny_step_last_ = false;
   }
-  if (!accepted && in_soft_restoration_) {
+  if (!accepted && soft_restoration_.active) {
     dual_step_pending = false;
     bool satisfies_filter = false;
-    accepted = ++soft_restoration_count_ <= kMaxSoftRestoIters && soft_restoration_step(satisfies_filter);
-    if (accepted && satisfies_filter) {
-      in_soft_restoration_ = false;
-      soft_restoration_count_ = 0;
-    }
+    accepted = ++soft_restoration_.steps <= kMaxSoftRestoIters && soft_restoration_step(satisfies_filter);
+    if (accepted && satisfies_filter) soft_restoration_.leave();
   } else if (!accepted) {
     double alpha_test = 0.0;
     accepted = backtrack(alpha_primal, alpha_test);
@@ -58,11 +55,11 @@ InteriorPoint::StepOutcome InteriorPoint::line_search(SolveStatus& failure) {
     return StepOutcome::kAccepted;
   }
   // The line search failed: Ipopt's soft restoration phase, then the restoration phase.
-  if (!in_soft_restoration_) {
+  if (!soft_restoration_.active) {
     filter_.augment();
     bool satisfies_filter = false;
     if (soft_restoration_step(satisfies_filter)) {
-      in_soft_restoration_ = !satisfies_filter;
+      soft_restoration_.active = !satisfies_filter;
       return StepOutcome::kAccepted;
     }
   }

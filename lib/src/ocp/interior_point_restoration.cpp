@@ -109,8 +109,7 @@ void InteriorPoint::leave_restoration(const Vector& w) {
   lam_plus_ = -lam_;
   barrier_sums(z_trial_, log_sum_trial_, linear_sum_trial_);
   accept_trial(1.0, 1.0);
-  in_soft_restoration_ = false;
-  soft_restoration_count_ = 0;
+  soft_restoration_.leave();
   tiny_step_last_ = false;
 }
 
