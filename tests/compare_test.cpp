@@ -382,6 +382,41 @@ TEST(ResultsComparison, MissingRowsAndColumnsAreDifferences) {
   EXPECT_THROW(compare_results(read_csv_string("id\na\n", "noid.csv"), base, {}), Error);
 }
 
+// Runs of one suite on two back ends: the ids differ (they hash the back end), so rows pair by the
+// scenario's other columns, and neither the id nor the back end is a difference.
+TEST(ResultsComparison, FilesOfDifferentBackEndsPairByScenarioContent) {
+  const std::string header =
+      "scenario_id,system,terminal,solver_profile,backend,horizon,x0_index,cost,time_s\n";
+  const CsvTable base = read_csv_string(header +
+                                            "a1,orbital,lqr,default,ipopt,10,0,5,0.1\n"
+                                            "a2,orbital,lqr,default,ipopt,10,1,6,0.1\n",
+                                        "base.csv");
+  const CsvTable candidate = read_csv_string(header +
+                                                 "b2,orbital,lqr,default,riccati,10,1,6.000001,0.01\n"
+                                                 "b1,orbital,lqr,default,riccati,10,0,5.1,0.01\n",
+                                             "new.csv");
+  const ResultsComparison c = compare_results(base, candidate, {});
+  EXPECT_EQ(c.rows_compared, 2u);
+  EXPECT_EQ(c.base_backends, "ipopt");
+  EXPECT_EQ(c.new_backends, "riccati");
+  ASSERT_EQ(c.differences.size(), 1u);
+  EXPECT_EQ(c.differences[0].scenario_id, "orbital/lqr/default/10/0");
+  EXPECT_EQ(c.differences[0].column, "cost");
+  EXPECT_NE(
+      render_results_comparison(c, {}).find("rows paired by system/terminal/solver_profile/horizon/x0_index"),
+      std::string::npos);
+  // A file without the column (an older tcbench) ran on Ipopt: against it, the same pairing.
+  const CsvTable old = read_csv_string(
+      "scenario_id,system,terminal,solver_profile,horizon,x0_index,cost\n"
+      "a1,orbital,lqr,default,10,0,5.1\na2,orbital,lqr,default,10,1,6\n",
+      "old.csv");
+  const ResultsComparison o = compare_results(old, candidate, {});
+  EXPECT_EQ(o.rows_compared, 2u);
+  EXPECT_TRUE(o.differences.empty());
+  // The same back ends: ids pair as before, and a changed back end of one row would be a difference.
+  EXPECT_EQ(compare_results(base, base, {}).key_columns, std::vector<std::string>{"scenario_id"});
+}
+
 // ---------------------------------------------------------------------------------------------
 // The CLI on the fixtures: the exit codes CI relies on.
 

@@ -3,10 +3,14 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "tcbench/error.hpp"
+#include "tcbench/io/results_schema.hpp"
+#include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/report/markdown.hpp"
 #include "tcbench/stats/sign_test.hpp"
 
@@ -17,14 +21,30 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool is_timing(const std::string& column) { return column.size() > 2 && column.ends_with("_s"); }
 
-std::map<std::string, std::size_t> rows_by_id(const CsvTable& t) {
-  const std::size_t id = t.require_column("scenario_id");
+// The back ends a file's rows ran on; a file without the column (an older tcbench) ran on Ipopt.
+std::set<std::string> backends_of(const CsvTable& t) {
+  const auto c = t.column(kBackendColumn);
+  if (!c) return {std::string(to_string(OcpBackend::kIpopt))};
+  std::set<std::string> out;
+  for (const auto& row : t.rows)
+    out.insert(row[*c].empty() ? std::string(to_string(OcpBackend::kIpopt)) : row[*c]);
+  return out;
+}
+
+// Each row under its pairing key: the scenario id, or the columns that name a scenario apart from its
+// back end.
+std::map<std::string, std::size_t> rows_by_key(const CsvTable& t,
+                                               const std::vector<std::string>& key_columns) {
+  std::vector<std::size_t> at;
+  for (const auto& name : key_columns) at.push_back(t.require_column(name));
   std::map<std::string, std::size_t> out;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const auto [it, inserted] = out.emplace(t.rows[r][id], r);
+    std::string key;
+    for (std::size_t i = 0; i < at.size(); ++i) key += (i > 0 ? "/" : "") + t.rows[r][at[i]];
+    const auto [it, inserted] = out.emplace(key, r);
     if (!inserted) {
-      throw Error(fmt::format("{}: scenario_id '{}' appears twice (also at {})", t.location(r), t.rows[r][id],
-                              t.location(it->second)));
+      throw Error(fmt::format("{}: {} '{}' appears twice (also at {})", t.location(r),
+                              fmt::join(key_columns, "/"), key, t.location(it->second)));
     }
   }
   return out;
@@ -71,29 +91,63 @@ bool fields_agree(const std::string& a, const std::string& b, double rtol, doubl
   return std::abs(*x - *y) <= atol + rtol * std::max(std::abs(*x), std::abs(*y));
 }
 
-ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidate,
-                                  const CompareSettings& settings) {
-  const auto base_rows = rows_by_id(base), new_rows = rows_by_id(candidate);
-  ResultsComparison out;
-  // Columns: result columns of either file (a column in one file only is a difference), timing
-  // columns present in both.
-  std::vector<std::pair<std::size_t, std::size_t>> result_columns, timing_columns;
+namespace {
+
+using ColumnPairs = std::vector<std::pair<std::size_t, std::size_t>>;
+
+// The columns of both files by role: results (a result column in one file only is a difference, noted in
+// `out`), timings present in both, and across back ends the solver's own statistics.
+struct ComparedColumns {
+  ColumnPairs results, timings, statistics;
+};
+
+ComparedColumns compared_columns(const CsvTable& base, const CsvTable& candidate, bool across_backends,
+                                 ResultsComparison& out) {
+  // The back end's column decides the pairing (a file without it holds Ipopt rows, backends_of), so it
+  // is no difference; across back ends the ids differ by design, and iteration counts are the solvers'
+  // work, which differs where a failing solve takes another path to its (equal) status.
+  const auto role = [&](const std::string& name) {
+    if (name == kBackendColumn || (across_backends && name == kScenarioIdColumn)) return 0;
+    if (across_backends && name == kIterationsColumn) return 3;
+    return is_timing(name) ? 2 : 1;
+  };
+  ComparedColumns columns;
   for (std::size_t c = 0; c < base.header.size(); ++c) {
     const std::string& name = base.header[c];
+    const int r = role(name);
     const auto other = candidate.column(name);
+    if (r == 0) continue;
     if (!other) {
-      if (!is_timing(name)) out.differences.push_back({"", name, "(column)", "", base.source});
+      if (r == 1) out.differences.push_back({"", name, "(column)", "", base.source});
       continue;
     }
-    (is_timing(name) ? timing_columns : result_columns).emplace_back(c, *other);
+    (r == 1 ? columns.results : r == 2 ? columns.timings : columns.statistics).emplace_back(c, *other);
   }
   for (const std::string& name : candidate.header) {
-    if (!base.column(name) && !is_timing(name))
+    if (!base.column(name) && role(name) == 1)
       out.differences.push_back({"", name, "", "(column)", candidate.source});
   }
-  out.result_columns = result_columns.size();
+  return columns;
+}
 
-  std::vector<std::vector<double>> timing_base(timing_columns.size()), timing_new(timing_columns.size());
+}  // namespace
+
+ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidate,
+                                  const CompareSettings& settings) {
+  ResultsComparison out;
+  out.base_backends = fmt::format("{}", fmt::join(backends_of(base), ", "));
+  out.new_backends = fmt::format("{}", fmt::join(backends_of(candidate), ", "));
+  const bool across_backends = out.base_backends != out.new_backends;
+  if (across_backends) out.key_columns = {"system", "terminal", "solver_profile", "horizon", "x0_index"};
+  const auto base_rows = rows_by_key(base, out.key_columns),
+             new_rows = rows_by_key(candidate, out.key_columns);
+  const ComparedColumns columns = compared_columns(base, candidate, across_backends, out);
+  out.result_columns = columns.results.size();
+
+  const auto disagree = [&](std::size_t b, std::size_t n, std::size_t cb, std::size_t cn) {
+    return !fields_agree(base.rows[b][cb], candidate.rows[n][cn], settings.rtol, settings.atol);
+  };
+  std::vector<std::vector<double>> timing_base(columns.timings.size()), timing_new(columns.timings.size());
   for (const auto& [id, b] : base_rows) {
     const auto it = new_rows.find(id);
     if (it == new_rows.end()) {
@@ -102,25 +156,24 @@ ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidat
     }
     ++out.rows_compared;
     const std::size_t n = it->second;
-    for (const auto& [cb, cn] : result_columns) {
-      const std::string& x = base.rows[b][cb];
-      const std::string& y = candidate.rows[n][cn];
-      if (!fields_agree(x, y, settings.rtol, settings.atol)) {
-        out.differences.push_back(
-            {id, base.header[cb], x, y, base.location(b) + " vs " + candidate.location(n)});
+    for (const auto& [cb, cn] : columns.results) {
+      if (disagree(b, n, cb, cn)) {
+        out.differences.push_back({id, base.header[cb], base.rows[b][cb], candidate.rows[n][cn],
+                                   base.location(b) + " vs " + candidate.location(n)});
       }
     }
-    for (std::size_t k = 0; k < timing_columns.size(); ++k) {
-      timing_base[k].push_back(parse_number(base.rows[b][timing_columns[k].first]).value_or(kNaN));
-      timing_new[k].push_back(parse_number(candidate.rows[n][timing_columns[k].second]).value_or(kNaN));
+    for (const auto& [cb, cn] : columns.statistics) out.statistics_differ += disagree(b, n, cb, cn) ? 1 : 0;
+    for (std::size_t k = 0; k < columns.timings.size(); ++k) {
+      timing_base[k].push_back(parse_number(base.rows[b][columns.timings[k].first]).value_or(kNaN));
+      timing_new[k].push_back(parse_number(candidate.rows[n][columns.timings[k].second]).value_or(kNaN));
     }
   }
   for (const auto& [id, n] : new_rows) {
     if (!base_rows.count(id)) out.differences.push_back({id, "", "", "(row)", candidate.location(n)});
   }
-  for (std::size_t k = 0; k < timing_columns.size(); ++k) {
+  for (std::size_t k = 0; k < columns.timings.size(); ++k) {
     out.timings.push_back(
-        compare_timing(base.header[timing_columns[k].first], timing_base[k], timing_new[k], settings));
+        compare_timing(base.header[columns.timings[k].first], timing_base[k], timing_new[k], settings));
     if (out.timings.back().verdict == Verdict::kSlower) ++out.timing_failures;
   }
   return out;
@@ -137,8 +190,16 @@ std::string render_results_comparison(const ResultsComparison& comparison, const
       comparison.rows_compared, comparison.result_columns, settings.rtol, settings.atol,
       comparison.differences.size(), comparison.differences.size() == 1 ? "" : "s",
       comparison.timing_failures, comparison.timing_failures == 1 ? "" : "s");
+  const std::string key = fmt::format("{}", fmt::join(comparison.key_columns, "/"));
+  if (comparison.base_backends != comparison.new_backends) {
+    out += fmt::format(
+        "Back ends {} (base) and {} (new): rows paired by {}; scenario ids not compared, and `{}` (the "
+        "solvers' work) only counted: it differs in {} of the {} rows.\n\n",
+        comparison.base_backends, comparison.new_backends, key, kIterationsColumn,
+        comparison.statistics_differ, comparison.rows_compared);
+  }
   if (differ) {
-    MarkdownTable table({{"scenario_id"}, {"column"}, {"base"}, {"new"}, {"where"}});
+    MarkdownTable table({{key}, {"column"}, {"base"}, {"new"}, {"where"}});
     for (std::size_t i = 0; i < comparison.differences.size() && i < max_differences; ++i) {
       const auto& d = comparison.differences[i];
       table.add_row({d.scenario_id.empty() ? "" : markdown_code(d.scenario_id),

@@ -3,7 +3,13 @@
 /// `tcbench compare` on two results.csv files (docs/metrics.md): did a change alter the results, and
 /// did it slow the sweep down?
 ///
-/// Rows are paired by `scenario_id`. Every column whose name does not end in `_s` is a result and
+/// Rows are paired by `scenario_id`, unless the two files ran on different OCP back ends (the sets of
+/// values of their `backend` column differ; a file without the column ran on Ipopt): scenario ids hash
+/// the back end, so rows are then paired by system, terminal, solver_profile, horizon and x0_index,
+/// scenario_id is not compared, and `ipopt_iterations_median` (the solvers' work, which differs where a
+/// failing solve takes another path to the same status) is only counted (statistics_differ). The
+/// `backend` column itself decides the pairing and is never a difference (so a file of an older tcbench
+/// compares with a new Ipopt run). Every other column whose name does not end in `_s` is a result and
 /// must agree: two fields agree when they are equal as text, or both parse as numbers a, b with
 /// |a - b| <= atol + rtol max(|a|, |b|) (two NaNs agree; infinities only with themselves). A row in
 /// one file only, a result column in one file only, or a field that disagrees is a difference;
@@ -26,7 +32,7 @@
 namespace tcbench {
 
 struct ResultDifference {
-  std::string scenario_id;  ///< empty for a column-level difference
+  std::string scenario_id;  ///< the row's pairing key (ResultsComparison::key_columns); empty for a column
   std::string column;       ///< empty for a missing row
   std::string base_value;
   std::string new_value;
@@ -44,14 +50,18 @@ struct TimingDelta {
 };
 
 struct ResultsComparison {
-  std::size_t rows_compared = 0;   ///< scenario ids present in both files
-  std::size_t result_columns = 0;  ///< non-timing columns compared
+  /// What pairs rows: {"scenario_id"}, or the scenario's columns apart from its back end.
+  std::vector<std::string> key_columns{"scenario_id"};
+  std::string base_backends, new_backends;  ///< the back ends of each file, comma-separated
+  std::size_t rows_compared = 0;            ///< pairing keys present in both files
+  std::size_t statistics_differ = 0;        ///< across back ends: rows whose iteration median differs
+  std::size_t result_columns = 0;           ///< non-timing columns compared
   std::vector<ResultDifference> differences;
   std::vector<TimingDelta> timings;
   std::size_t timing_failures = 0;  ///< timing columns with verdict slower
 };
 
-/// Throws Error when a file has no `scenario_id` column or repeats an id.
+/// Throws Error when a file lacks a pairing column or repeats a pairing key.
 ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidate,
                                   const CompareSettings& settings);
 
