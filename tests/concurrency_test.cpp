@@ -76,8 +76,11 @@ TEST_P(Concurrency, ParallelSolvesEqualSerialSolves) {
   });
   // Ipopt's solves pass through the MUMPS lock; the Riccati back end's never call MUMPS.
   const auto mumps_calls = mumps_lock_stats_process().calls - before.calls;
-  if (GetParam() == OcpBackend::kIpopt) EXPECT_GT(mumps_calls, 0u);
-  if (GetParam() == OcpBackend::kRiccati) EXPECT_EQ(mumps_calls, 0u);
+  if (GetParam() == OcpBackend::kIpopt) {
+    EXPECT_GT(mumps_calls, 0u);
+  } else {
+    EXPECT_EQ(mumps_calls, 0u);
+  }
 
   for (int i = 0; i < kSolves; ++i) {
     const auto& a = serial[static_cast<std::size_t>(i)];
@@ -92,7 +95,7 @@ TEST_P(Concurrency, ParallelSolvesEqualSerialSolves) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Concurrency, ::testing::Values(OcpBackend::kIpopt, OcpBackend::kRiccati),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+                         [](const auto& param_info) { return std::string(to_string(param_info.param)); });
 
 }  // namespace
 }  // namespace tcbench
