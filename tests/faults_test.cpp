@@ -1,8 +1,8 @@
 // Numerical faults injected into real sweeps through the tcbench binary (docs/robustness.md,
-// "Numerical faults"): a state at the model's singularity, Ipopt iteration and CPU-time limits, a
-// per-scenario time limit, training that does not converge and training that fails. Each becomes a
-// documented status in its rows, the sweep goes on and finishes with status 0, and the report counts
-// and lists the rows.
+// "Numerical faults"): a state at the model's singularity, iteration and CPU-time limits (on both OCP
+// back ends), a per-scenario time limit, training that does not converge and training that fails. Each
+// becomes a documented status in its rows, the sweep goes on and finishes with status 0, and the report
+// counts and lists the rows.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -33,12 +33,14 @@ class Faults : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
-  // Runs the suite text; returns results.csv keyed by (terminal, solver_profile, x0_index).
+  // Runs the suite text (with `flags` for tcbench run); returns results.csv keyed by (terminal,
+  // solver_profile, x0_index).
   std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>> sweep(
-      const std::string& suite) {
+      const std::string& suite, const std::string& flags = "") {
     std::ofstream(root_ / "suite.toml") << suite;
+    fs::remove_all(root_ / "out");  // each sweep starts afresh (a test may run several)
     const auto r = run_command(tcbench_binary() + " run " + (root_ / "suite.toml").string() +
-                                   " -q --jobs 2 --out " + (root_ / "out").string(),
+                                   " -q --jobs 2 --out " + (root_ / "out").string() + flags,
                                true);
     EXPECT_EQ(r.exit_code, 0) << r.out;
     const CsvTable t = read_csv_file((root_ / "out" / "results.csv").string());
@@ -116,6 +118,22 @@ TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
   EXPECT_NE(md.find("| `stopped`             |         5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `not_converged`       |         1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("6 scenarios did not converge:"), std::string::npos) << md;
+}
+
+// The same faults on the Riccati back end (every profile, by tcbench run --backend): the same statuses in
+// every row, never a crash.
+TEST_F(Faults, TheRiccatiBackEndGivesTheSameStatuses) {
+  const auto ipopt = sweep(kSolverFaults);
+  auto rows = sweep(kSolverFaults, " --backend riccati");
+  ASSERT_EQ(rows.size(), ipopt.size());
+  for (auto& [key, row] : rows) {
+    SCOPED_TRACE(std::get<1>(key) + " x0 " + std::get<2>(key));
+    EXPECT_EQ(row["backend"], "riccati");
+    const auto& other = ipopt.at(key);
+    for (const char* column : {"status", "converged", "solver_failures", "v_inf_status", "message"}) {
+      EXPECT_EQ(row[column], other.at(column)) << column;
+    }
+  }
 }
 
 TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {

@@ -1,10 +1,12 @@
 #include "cli_common.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <charconv>
 #include <cmath>
 
+#include "tcbench/spelling.hpp"
 #include "tcbench/systems/catalog.hpp"
 
 namespace tcbench::cli {
@@ -30,6 +32,14 @@ Vector parse_vector(const std::string& text, const std::string& flag) {
     start = end + 1;
   }
   return Eigen::Map<Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+OcpBackend parse_backend_flag(const std::string& name) {
+  if (const auto backend = parse_ocp_backend(name)) return *backend;
+  const std::vector<std::string> names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
+  const auto best = closest_name(name, names);
+  throw UsageError(fmt::format("--backend must be one of {}, got '{}'{}", fmt::join(names, ", "), name,
+                               best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
 }
 
 StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/problem.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -26,6 +27,10 @@ inline constexpr int kExitUsage = 2;
 
 /// Parses "a,b,c" into a vector; throws UsageError naming `flag` on a malformed or non-finite entry.
 Vector parse_vector(const std::string& text, const std::string& flag);
+
+/// The back end named by `--backend` (ipopt, riccati); throws UsageError naming the flag, the valid names
+/// and the closest one.
+OcpBackend parse_backend_flag(const std::string& name);
 
 /// Parses repeated "key=value" into strategy options.
 StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag);

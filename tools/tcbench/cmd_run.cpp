@@ -50,6 +50,7 @@ struct RunArgs {
   bool quiet = false;
   bool force = false;
   bool no_trajectories = false;
+  std::string backend;  ///< --backend: empty = each profile's own
 };
 
 // Progress on stderr: a bar on a terminal, one line per 10% otherwise. Called from worker threads.
@@ -104,13 +105,29 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k - 1, n};
 }
 
+// --backend: every solver profile of the suite on that back end, so that one suite file serves the
+// cross-check of the back ends (docs/benchmarking.md) without a copy per back end. Scenario ids hash only
+// a non-default back end, so `--backend ipopt` leaves an Ipopt suite's ids as they are. A profile setting
+// the other back end cannot use (an Ipopt-only key away from its default) is a usage error naming it.
+void override_backend(SuiteSpec& spec, const std::string& flag) {
+  const OcpBackend backend = parse_backend_flag(flag);
+  for (auto& p : spec.solver_profiles) {
+    p.settings.backend = backend;
+    if (auto problem = p.settings.validate()) {
+      throw UsageError(fmt::format("--backend {}: solver profile '{}' ({}): {}", flag, p.name,
+                                   p.location.to_string(), *problem));
+    }
+  }
+}
+
 int run_suite(const RunArgs& a) {
   if (a.jobs < 0) throw UsageError(fmt::format("--jobs must be >= 0, got {}", a.jobs));
   if (a.timing_repeats < 1)
     throw UsageError(fmt::format("--timing-repeats must be >= 1, got {}", a.timing_repeats));
   const auto [shard_index, shard_count] = a.shard.empty() ? std::pair<int, int>{0, 1} : parse_shard(a.shard);
   // Parse and validate everything before creating anything.
-  const SuiteSpec spec = parse_suite_file(a.suite);
+  SuiteSpec spec = parse_suite_file(a.suite);
+  if (!a.backend.empty()) override_backend(spec, a.backend);
   const std::vector<Scenario> scenarios = expand(spec, a.force);
   if (spec.studies.min_horizon.enabled) {
     // Accepted so that suites written for the planned search stay valid, but said out loud: nothing
@@ -122,7 +139,9 @@ int run_suite(const RunArgs& a) {
   }
 
   SweepOptions o;
-  o.out_dir = a.out.empty() ? "reports/" + spec.name : a.out;
+  // A run on another back end than the suite's must not replace the suite's report in reports/<name>/.
+  const bool other_backend = !a.backend.empty() && parse_backend_flag(a.backend) != kDefaultOcpBackend;
+  o.out_dir = !a.out.empty() ? a.out : "reports/" + spec.name + (other_backend ? "-" + a.backend : "");
   o.jobs = a.jobs;
   o.shard_index = shard_index;
   o.shard_count = shard_count;
@@ -134,8 +153,15 @@ int run_suite(const RunArgs& a) {
   o.source_dir = TCBENCH_SOURCE_DIR;
   o.build_type = TCBENCH_BUILD_TYPE;
   o.suite_text = read_file_text(a.suite).value_or(std::string());  // parsed above, so readable
+  // The copy stays verbatim (the report echoes it); what --backend changed is said in its first line.
+  if (!a.backend.empty()) {
+    o.suite_text =
+        fmt::format("# run with tcbench run --backend {}: every solver profile on that back end\n{}",
+                    a.backend, o.suite_text);
+  }
 
-  const std::string resume_hint = fmt::format("tcbench run {} --out {} --resume{}", a.suite, o.out_dir,
+  const std::string resume_hint = fmt::format("tcbench run {} --out {} --resume{}{}", a.suite, o.out_dir,
+                                              a.backend.empty() ? "" : " --backend " + a.backend,
                                               a.shard.empty() ? "" : " --shard " + a.shard);
   fmt::format_to_n(
       g_stop_notice, sizeof g_stop_notice - 1,
@@ -188,6 +214,7 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_flag("--quiet,-q", a->quiet, "No progress output");
   cmd->add_flag("--force", a->force, "Run a grid larger than the suite's max_scenarios");
   cmd->add_flag("--no-trajectories", a->no_trajectories, "Do not write trajectories/<id>.csv");
+  cmd->add_option("--backend", a->backend, "Run every solver profile on this OCP back end: ipopt or riccati");
   return [a] { return run_suite(*a); };
 }
 

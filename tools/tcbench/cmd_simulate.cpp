@@ -11,7 +11,6 @@
 #include "tcbench/error.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/reference.hpp"
-#include "tcbench/spelling.hpp"
 #include "tcbench/sweep/scenario_runner.hpp"
 #include "tcbench/systems/catalog.hpp"
 
@@ -112,14 +111,7 @@ void print_outcome(const SimulateArgs& a, const ResultRecord& r) {
 // --backend and --ipopt as solver settings; a usage error names the flag.
 SolverSettings simulate_solver_settings(const SimulateArgs& a) {
   SolverSettings s;
-  const auto backend = parse_ocp_backend(a.backend);
-  if (!backend) {
-    const std::vector<std::string> names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
-    const auto best = closest_name(a.backend, names);
-    throw UsageError(fmt::format("--backend must be one of {}, got '{}'{}", fmt::join(names, ", "), a.backend,
-                                 best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
-  }
-  s.backend = *backend;
+  s.backend = parse_backend_flag(a.backend);
   for (const auto& [k, v] : parse_key_values(a.ipopt_options, "--ipopt")) {
     if (auto problem_text = ipopt_option_problem(k, v)) throw UsageError("--ipopt: " + *problem_text);
     s.ipopt_options[k] = v;
