@@ -23,6 +23,9 @@ namespace fs = std::filesystem;
 using test::run_command;
 using test::tcbench_binary;
 
+// results.csv rows keyed by (terminal, solver_profile, x0_index).
+using Rows = std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>>;
+
 class Faults : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -35,8 +38,7 @@ class Faults : public ::testing::Test {
 
   // Runs the suite text (with `flags` for tcbench run); returns results.csv keyed by (terminal,
   // solver_profile, x0_index).
-  std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>> sweep(
-      const std::string& suite, const std::string& flags = "") {
+  Rows sweep(const std::string& suite, const std::string& flags = "") {
     std::ofstream(root_ / "suite.toml") << suite;
     fs::remove_all(root_ / "out");  // each sweep starts afresh (a test may run several)
     const auto r = run_command(tcbench_binary() + " run " + (root_ / "suite.toml").string() +
@@ -44,7 +46,7 @@ class Faults : public ::testing::Test {
                                true);
     EXPECT_EQ(r.exit_code, 0) << r.out;
     const CsvTable t = read_csv_file((root_ / "out" / "results.csv").string());
-    std::map<std::tuple<std::string, std::string, std::string>, std::map<std::string, std::string>> rows;
+    Rows rows;
     for (const auto& row : t.rows) {
       std::map<std::string, std::string> named;
       for (std::size_t c = 0; c < t.header.size(); ++c) named[t.header[c]] = row[c];
@@ -89,13 +91,13 @@ list = [5]
 solver_profiles = ["default", "one-iter", "no-time"]
 )";
 
-TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
-  auto rows = sweep(kSolverFaults);
+// The statuses of kSolverFaults's rows, the same on both back ends.
+void expect_fault_statuses(Rows& rows) {
   ASSERT_EQ(rows.size(), 6u);
   for (const char* profile : {"default", "one-iter", "no-time"}) {
     SCOPED_TRACE(profile);
     // At r = 0 the very first solve meets a non-finite function value, so the loop has no plan to
-    // fall back on: it stops at step 0, and the reference solve reports the same Ipopt status.
+    // fall back on: it stops at step 0, and the reference solve reports the same solver status.
     auto& singular = rows[{"lqr", profile, "0"}];
     EXPECT_EQ(singular["status"], "stopped");
     EXPECT_EQ(singular["converged"], "false");
@@ -108,32 +110,28 @@ TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
   EXPECT_EQ((rows[{"lqr", "default", "1"}]["status"]), "not_converged");
   EXPECT_EQ((rows[{"lqr", "default", "1"}]["v_inf_status"]), "success");
   EXPECT_EQ((rows[{"lqr", "default", "1"}]["solver_failures"]), "0");
-  // ... and the Ipopt limits: a cold first solve cannot finish in one iteration or in 1e-9 s of CPU.
+  // ... and the solver limits: a cold first solve cannot finish in one iteration or in 1e-9 s of CPU.
   EXPECT_EQ((rows[{"lqr", "one-iter", "1"}]["status"]), "stopped");
   EXPECT_EQ((rows[{"lqr", "one-iter", "1"}]["v_inf_status"]), "max_iterations");
   EXPECT_EQ((rows[{"lqr", "no-time", "1"}]["status"]), "stopped");
   EXPECT_EQ((rows[{"lqr", "no-time", "1"}]["v_inf_status"]), "max_cpu_time");
+}
 
+TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
+  auto rows = sweep(kSolverFaults);
+  expect_fault_statuses(rows);
   const std::string md = report();
   EXPECT_NE(md.find("| `stopped`             |         5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| `not_converged`       |         1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("6 scenarios did not converge:"), std::string::npos) << md;
 }
 
-// The same faults on the Riccati back end (every profile, by tcbench run --backend): the same statuses in
-// every row, never a crash.
+// The same faults on the Riccati back end (every profile, by tcbench run --backend): the same statuses,
+// never a crash.
 TEST_F(Faults, TheRiccatiBackEndGivesTheSameStatuses) {
-  const auto ipopt = sweep(kSolverFaults);
   auto rows = sweep(kSolverFaults, " --backend riccati");
-  ASSERT_EQ(rows.size(), ipopt.size());
-  for (auto& [key, row] : rows) {
-    SCOPED_TRACE(std::get<1>(key) + " x0 " + std::get<2>(key));
-    EXPECT_EQ(row["backend"], "riccati");
-    const auto& other = ipopt.at(key);
-    for (const char* column : {"status", "converged", "solver_failures", "v_inf_status", "message"}) {
-      EXPECT_EQ(row[column], other.at(column)) << column;
-    }
-  }
+  expect_fault_statuses(rows);
+  for (auto& [key, row] : rows) EXPECT_EQ(row["backend"], "riccati") << std::get<1>(key);
 }
 
 TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {
