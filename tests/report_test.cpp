@@ -617,7 +617,7 @@ TEST(Report, MalformedInputsNameFileAndLine) {
     (void)write_report(dir.path().string(), no_plots());
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), results + ":3: row has 2 fields, header has 27");
+    EXPECT_EQ(std::string(e.what()), results + ":3: row has 2 fields, header has 28");
   }
   write_file(results, "scenario_id,system,terminal,horizon,x0_index\n");
   try {
