@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "report/report_sections.hpp"
+#include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/report/markdown.hpp"
 
 namespace tcbench::detail {
@@ -13,9 +14,21 @@ namespace {
 
 bool is_converged(const ResultRecord* r) { return r->status == ScenarioStatus::kConverged; }
 
-std::vector<MarkdownColumn> strategy_columns(bool with_profile, const std::optional<Comparison>& cmp) {
+// The OCP back end of a row, shown where some row of the system was not solved by Ipopt.
+bool shows_backend(const std::vector<Group>& groups) {
+  for (const auto& g : groups) {
+    for (const ResultRecord* r : g.rows) {
+      if (!r->backend.empty() && r->backend != to_string(OcpBackend::kIpopt)) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<MarkdownColumn> strategy_columns(bool with_profile, bool with_backend,
+                                             const std::optional<Comparison>& cmp) {
   std::vector<MarkdownColumn> columns{{"terminal"}, {"strategy"}};
   if (with_profile) columns.push_back({"solver profile"});
+  if (with_backend) columns.push_back({"back end"});
   const std::string ratio_header = cmp ? fmt::format("cost ratio (N = {})", cmp->horizon) : "cost ratio";
   const std::string converged_header = cmp ? fmt::format("converged (N = {})", cmp->horizon) : "converged";
   for (const auto& col : std::vector<MarkdownColumn>{{"theoretical N", Align::kRight},
@@ -49,9 +62,11 @@ std::string compared_ratio_cell(const Group& g, const Comparison& cmp) {
 }
 
 std::vector<std::string> strategy_row(const Group& g, const HorizonSummary* h, bool with_profile,
-                                      const std::optional<Comparison>& cmp) {
+                                      bool with_backend, const std::optional<Comparison>& cmp) {
   std::vector<std::string> row{markdown_code(g.terminal), code_or_na(g.strategy)};
   if (with_profile) row.push_back(code_or_na(g.profile));
+  if (with_backend)
+    row.push_back(g.rows.empty() ? std::string(kNotAvailable) : code_or_na(g.rows[0]->backend));
   row.push_back(format_cell(h ? as_optional(h->theoretical) : std::nullopt, NumberKind::kInteger));
   row.push_back(h && !h->cell.empty() ? h->cell : "n/a");
   row.push_back(format_cell(h ? as_optional(h->conservatism) : std::nullopt, NumberKind::kRatio));
@@ -95,9 +110,10 @@ std::string empirical_n_note(const ReportContext& c, const std::string& system,
 std::string strategies_table(const ReportContext& c, const std::string& system,
                              const std::vector<Group>& groups, bool with_profile,
                              const std::optional<Comparison>& cmp) {
-  MarkdownTable table(strategy_columns(with_profile, cmp));
+  const bool with_backend = shows_backend(groups);
+  MarkdownTable table(strategy_columns(with_profile, with_backend, cmp));
   for (const auto& g : groups)
-    table.add_row(strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, cmp));
+    table.add_row(strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, with_backend, cmp));
   std::string out = "### Strategies\n\n" + table.render() + "\n";
   if (cmp && cmp->everything_converged) {
     out += fmt::format(
@@ -320,8 +336,10 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
            (any ? "None: every grid scenario converged.\n\n" : "No grid scenarios for this system.\n\n") +
            search_failures_line(groups);
   }
+  const bool with_backend = shows_backend(groups);
   std::vector<MarkdownColumn> columns{{"scenario"}, {"terminal"}};
   if (with_profile) columns.push_back({"solver profile"});
+  if (with_backend) columns.push_back({"back end"});
   for (const auto& col : std::vector<MarkdownColumn>{{"N", Align::kRight},
                                                      {"x0", Align::kRight},
                                                      {"status"},
@@ -333,6 +351,7 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
   for (const ResultRecord* r : failures) {
     std::vector<std::string> row{markdown_code(r->scenario_id), markdown_code(r->terminal)};
     if (with_profile) row.push_back(code_or_na(r->solver_profile));
+    if (with_backend) row.push_back(code_or_na(r->backend));
     row.push_back(fmt::format("{}", r->horizon));
     row.push_back(fmt::format("{}", r->x0_index));
     row.push_back(markdown_code(to_string(r->status)));

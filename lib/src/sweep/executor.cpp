@@ -6,7 +6,7 @@
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/io/trajectory_csv.hpp"
-#include "tcbench/ocp/ipopt_solver.hpp"
+#include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/stopwatch.hpp"
 #include "tcbench/sweep/scenario_runner.hpp"
 
@@ -29,7 +29,7 @@ ResultRecord error_record(const Scenario& s, std::string message, double wall_s)
 
 OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) {
   auto& slot = solvers_.local()[s.solver_profile];
-  if (!slot) slot = std::make_unique<IpoptOcpSolver>(s.solver);
+  if (!slot) slot = make_ocp_solver(s.solver);
   return *slot;
 }
 

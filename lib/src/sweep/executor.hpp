@@ -38,7 +38,8 @@ struct SweepContext {
   [[nodiscard]] bool stopping() const { return options.stop != nullptr && options.stop->load(); }
 };
 
-// One solver per thread and solver profile: solver objects are never shared between threads.
+// One solver per thread and solver profile, of the profile's back end: solvers own mutable workspace
+// and are never shared between threads (the Ipopt back end's MUMPS calls take their own lock).
 class ThreadSolvers {
  public:
   OcpSolver& for_scenario(const Scenario& s);

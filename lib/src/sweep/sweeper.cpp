@@ -132,6 +132,17 @@ std::vector<Scenario> all_needed(const std::vector<Scenario>& shard,
   return out;
 }
 
+// The back ends of the profiles the suite runs, in their order, each once.
+std::vector<std::string> profile_backends(const SuiteSpec& spec) {
+  std::vector<std::string> out;
+  for (const auto& name : spec.studies.solver_profiles) {
+    const SolverProfile* p = spec.find_solver_profile(name);
+    const std::string backend(to_string(p != nullptr ? p->settings.backend : kDefaultOcpBackend));
+    if (std::find(out.begin(), out.end(), backend) == out.end()) out.push_back(backend);
+  }
+  return out;
+}
+
 // Side files: always rewritten from the full state, so that a resumed run ends up complete.
 void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
                       const SweepSummary& summary) {
@@ -140,8 +151,9 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
   detail::write_quadratic_parts(c.dir / "quadratic_parts.csv", trainings, c.max_nx, c.problems, c.spec);
   if (!c.options.suite_text.empty()) write_file_text(c.dir / "suite.toml", c.options.suite_text);
   if (!c.spec.report.notes_text.empty()) write_file_text(c.dir / "notes.md", c.spec.report.notes_text);
-  const Environment env = collect_environment(summary.threads, summary.timing_mode,
-                                              EnvironmentOptions{c.options.source_dir, c.options.build_type});
+  Environment env = collect_environment(summary.threads, summary.timing_mode,
+                                        EnvironmentOptions{c.options.source_dir, c.options.build_type});
+  env.backends = profile_backends(c.spec);
   write_environment_file((c.dir / "environment.json").string(), env);
 }
 
