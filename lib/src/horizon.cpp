@@ -101,7 +101,8 @@ void finish_terms(std::string_view fn, HorizonTerms& t) {
 
 HorizonTerms ka_terms_impl(std::string_view fn, double C, double rho, double epsilon, double vbar, int tail) {
   require_finite(fn, "C", C);
-  if (!(C >= 1.0)) fail(fn, fmt::format("C must be >= 1 (docs/theory.md §4.1, k = 0 gives C >= 1), got {}", C));
+  if (!(C >= 1.0))
+    fail(fn, fmt::format("C must be >= 1 (docs/theory.md §4.1, k = 0 gives C >= 1), got {}", C));
   require_finite(fn, "rho", rho);
   if (!(rho > 0.0 && rho < 1.0)) fail(fn, fmt::format("rho must lie in (0, 1), got {}", rho));
   check_epsilon(fn, epsilon);

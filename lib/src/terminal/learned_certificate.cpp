@@ -284,7 +284,8 @@ double learned_vbar(const Problem& problem, const CertificationSettings& setting
     vbar_how = "given as an option";
   } else {
     vbar = max_state_cost_on_box(problem.cost, problem.system->state_box());
-    vbar_how = "default max over X of l(x,0) (at a vertex), the seed's plausible choice, docs/theory.md §9 item 1";
+    vbar_how =
+        "default max over X of l(x,0) (at a vertex), the seed's plausible choice, docs/theory.md §9 item 1";
   }
   cert.set("vbar", vbar, vbar_how);
   return vbar;
@@ -303,8 +304,8 @@ void set_seed_horizons(const GammaEstimate& g, const EpsilonEstimate& e, double 
       cert.set("horizon_a", ha, "N_vbar, reading A (gamma_star = max{gamma, vbar/eps}), docs/theory.md §5.2");
       cert.set("horizon_b", hb, "N_vbar, reading B (gamma_star = min{gamma, vbar/eps}), docs/theory.md §5.2");
       cert.horizon = hb;
-      cert.horizon_source =
-          fmt::format("seed Theorem 5, reading B (docs/theory.md §5.2) with c = {:.6g}; reading A gives {}", c, ha);
+      cert.horizon_source = fmt::format(
+          "seed Theorem 5, reading B (docs/theory.md §5.2) with c = {:.6g}; reading A gives {}", c, ha);
     } catch (const Error& err) {
       cert.horizon.reset();
       cert.horizon_source = fmt::format("seed formula not evaluated: {}", err.what());
@@ -352,9 +353,10 @@ void certify_learned_terminal(const Problem& problem, const TerminalCost& V, dou
   cert.checks.push_back(
       {"gamma_rollouts_admissible", g.inadmissible == 0 && g.solver_failures == 0,
        -static_cast<double>(g.inadmissible + g.solver_failures),
-       fmt::format("{} of {} saturated greedy rollouts left X or were still saturated at step "
-                   "T, {} had solver failures (where any do, gamma is not a certified bound, docs/theory.md §5.3)",
-                   g.inadmissible, g.probes, g.solver_failures)});
+       fmt::format(
+           "{} of {} saturated greedy rollouts left X or were still saturated at step "
+           "T, {} had solver failures (where any do, gamma is not a certified bound, docs/theory.md §5.3)",
+           g.inadmissible, g.probes, g.solver_failures)});
 }
 
 }  // namespace tcbench

@@ -76,11 +76,12 @@ std::vector<OptionSpec<L>> newton_specs(const LearnedOptionTexts& texts) {
 
 std::vector<OptionSpec<L>> learned_option_specs(const LearnedOptionTexts& texts) {
   std::vector<OptionSpec<L>> specs = {
-      {"degrees", "2,3", "exact monomial degrees of the basis (docs/theory.md §1.1)", read_degrees, check_degrees},
+      {"degrees", "2,3", "exact monomial degrees of the basis (docs/theory.md §1.1)", read_degrees,
+       check_degrees},
       {"scale_features", "1", "1: scale feature k by omega^-degree for conditioning, 0: plain monomials",
        read_flag, nullptr},
-      number_option<L>("omega", "0.12", "training domain Omega = [-omega, omega]^n (docs/theory.md §1)", &L::omega,
-                       positive()),
+      number_option<L>("omega", "0.12", "training domain Omega = [-omega, omega]^n (docs/theory.md §1)",
+                       &L::omega, positive()),
       integer_option<L>("train_samples", "80", std::string(texts.train_samples), &L::train_samples,
                         at_least(1)),
       integer_option<L>("eval_samples", "1000", std::string(texts.eval_samples), &L::eval_samples,
@@ -89,11 +90,15 @@ std::vector<OptionSpec<L>> learned_option_specs(const LearnedOptionTexts& texts)
                         "extra evaluation points on each sphere ||x|| = 1e-3 and 1e-2", &L::sphere_samples,
                         at_least(0)),
       seed_option<L>("seed", "1", "seed of the std::mt19937_64 sample generator", &L::seed),
-      integer_option<L>("rollout_steps", "100", "length T of the greedy rollouts behind gamma (docs/theory.md §5.3)",
+      integer_option<L>("rollout_steps", "100",
+                        "length T of the greedy rollouts behind gamma (docs/theory.md §5.3)",
                         &L::rollout_steps, at_least(0)),
-      integer_option<L>("epsilon_directions", "1000", "probe directions of the eps_D bisection (docs/theory.md §5.3)",
+      integer_option<L>("epsilon_directions", "1000",
+                        "probe directions of the eps_D bisection (docs/theory.md §5.3)",
                         &L::epsilon_directions, at_least(0)),
-      vbar_option<L>("vbar", "vbar of docs/theory.md §5.1; auto = max over X of l(x,0) (docs/theory.md §9 item 1)", &L::vbar,
+      vbar_option<L>("vbar",
+                     "vbar of docs/theory.md §5.1; auto = max over X of l(x,0) (docs/theory.md §9 item 1)",
+                     &L::vbar,
                      /*says_value=*/false),
   };
   for (auto& s : newton_specs(texts)) specs.push_back(std::move(s));

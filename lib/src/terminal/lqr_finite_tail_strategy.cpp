@@ -45,9 +45,10 @@ const OptionTable<LqrFiniteTailOptionFields>& option_table_of(std::type_identity
        integer_option<O>("rho_grid", "200", "grid points for rho in (rho(A_K)^2, 1)", &O::rho_grid,
                          at_least(1)),
        integer_option<O>("max_steps", "10000", "longest simulated K-trajectory", &O::max_steps, at_least(1)),
-       number_option<O>("decay", "1e-12",
-                        "a trajectory stops once its stage cost has decayed by this factor (docs/theory.md §4.2)",
-                        &O::decay, inside_unit_interval()),
+       number_option<O>(
+           "decay", "1e-12",
+           "a trajectory stops once its stage cost has decayed by this factor (docs/theory.md §4.2)",
+           &O::decay, inside_unit_interval()),
        number_option<O>("epsilon_tol", "1e-3", "relative bracket width at which the epsilon bisection stops",
                         &O::epsilon_tol, inside_unit_interval()),
        option<O>("epsilon_source", "sampled",
@@ -145,7 +146,8 @@ void fit_decay_constants(TailCertification& t) {
               "simulation (docs/theory.md §4.2 step 2)",
               fit_runs.trajectories, fit_runs.longest - 1));
   t.c.set("rho", t.fit.rho,
-          fmt::format("grid of {} points in (rho_min, 1) minimising gamma (docs/theory.md §4.2 step 1)", o.rho_grid));
+          fmt::format("grid of {} points in (rho_min, 1) minimising gamma (docs/theory.md §4.2 step 1)",
+                      o.rho_grid));
   t.c.set("gamma", t.fit.gamma, "C / (1 - rho) (docs/theory.md §4.3)");
   {
     auto [A, B] = linearize_at_origin(*t.problem.system);
@@ -159,7 +161,8 @@ void fit_decay_constants(TailCertification& t) {
   }
   t.c.set("C_rho_M", t.fit.C * std::pow(t.fit.rho, o.tail),
           "C rho^M; the tail term of N_KA(M) is ln(C rho^M gamma) (docs/theory.md §4.3)");
-  t.c.set("tail_min", lqr_local::min_tail(t.fit.C, t.fit.rho), "smallest M with C rho^M <= 1 (docs/theory.md §4.4)");
+  t.c.set("tail_min", lqr_local::min_tail(t.fit.C, t.fit.rho),
+          "smallest M with C rho^M <= 1 (docs/theory.md §4.4)");
 }
 
 // vbar, N_0 and the horizon N_KA(M) of theory §4.3.

@@ -39,10 +39,10 @@ const OptionTable<LqrOptionFields>& option_table_of(std::type_identity<LqrOption
                          at_least(1)),
        seed_option<O>("seed", "1", "seed of the evaluation points (the check points use a derived seed)",
                       &O::seed),
-       vbar_option<O>(
-           "vbar",
-           "vbar of the seed's Theorem 5; 'auto' = max over the state box of l(x, 0) (docs/theory.md §9 item 1)",
-           &O::vbar, /*says_value=*/true)},
+       vbar_option<O>("vbar",
+                      "vbar of the seed's Theorem 5; 'auto' = max over the state box of l(x, 0) "
+                      "(docs/theory.md §9 item 1)",
+                      &O::vbar, /*says_value=*/true)},
       /*listing=*/{},
       /*check_order=*/{"omega", "samples", "check_samples", "refine", "seed", "vbar"});
   return table;
@@ -178,7 +178,8 @@ void set_decrease_constants(LqrCertification& t, const SampledDefects& s) {
   c.set("gamma_sampled", s.gamma_sampled, "max over the evaluation samples of x'Px / l(x, 0)");
   if (t.c_used < 1.0) {
     c.set("gamma_uniform", t.gamma / (1.0 - t.c_used),
-          "gamma / (1 - c_used): bound of V_N' / l for all N' along admissible K-rollouts (docs/theory.md §5.3 item "
+          "gamma / (1 - c_used): bound of V_N' / l for all N' along admissible K-rollouts (docs/theory.md "
+          "§5.3 item "
           "4); "
           "reported only");
   }
@@ -191,7 +192,8 @@ void set_ball_constants(LqrCertification& t) {
   const double eps_omega = lqr_local::epsilon_in_box(Q, Box::uniform(t.problem.nx(), -t.o.omega, t.o.omega));
   const double eps_one = lqr_local::epsilon_one_step(Q, t.lqr.K, sys.state_box(), sys.input_box());
   t.eps = std::min(eps_omega, eps_one);
-  t.c.set("epsilon_omega", eps_omega, "largest eps with B_eps inside Omega (docs/theory.md §5.3, epsilon item 1)");
+  t.c.set("epsilon_omega", eps_omega,
+          "largest eps with B_eps inside Omega (docs/theory.md §5.3, epsilon item 1)");
   t.c.set("epsilon_one_step", eps_one, "largest eps with (x, Kx) in X x U on B_eps (exact, Assumption 4)");
   t.c.set("epsilon", t.eps, "min{epsilon_omega, epsilon_one_step} (docs/theory.md §5.3)");
   t.vbar = t.o.vbar.value_or(lqr_local::max_state_cost(Q, sys.state_box()));
@@ -219,7 +221,8 @@ void set_horizon(LqrCertification& t, int invalid) {
     c.set("horizon_reading_A", horizon::seed_horizon(t.gamma, t.eps, t.vbar, t.c_used, horizon::Reading::kA),
           "the seed's Theorem 5 as printed (reading A, docs/theory.md §5.2)");
     c.horizon_source =
-        "seed's Theorem 5, reading B (docs/theory.md §5.2): horizon::seed_horizon(gamma, epsilon, vbar, c_used, kB) "
+        "seed's Theorem 5, reading B (docs/theory.md §5.2): horizon::seed_horizon(gamma, epsilon, vbar, "
+        "c_used, kB) "
         "with c = c_lqr (docs/theory.md §3's argument)";
   } catch (const Error& e) {
     c.horizon.reset();

@@ -28,13 +28,14 @@ const OptionTable<NoneOptionFields>& option_table_of(std::type_identity<NoneOpti
   using O = NoneOptionFields;
   static const OptionTable<O> table(
       "none", "no terminal cost, V_f = 0 (certificate: Grune's alpha_N bound)", OptionMessageStyle::kBare,
-      {integer_option<O>("riccati_steps", "1000",
-                         "length of the gamma_k list of the Riccati and LQR-decay recipes (docs/theory.md §6)",
-                         &O::riccati_steps, at_least(2)),
-       integer_option<O>(
-           "ocp_samples", "0",
-           "sampled recipe of docs/theory.md §6: number of uniform points of Omega with OCP solves of V_k (0 = off)",
-           &O::ocp_samples, at_least(0)),
+      {integer_option<O>(
+           "riccati_steps", "1000",
+           "length of the gamma_k list of the Riccati and LQR-decay recipes (docs/theory.md §6)",
+           &O::riccati_steps, at_least(2)),
+       integer_option<O>("ocp_samples", "0",
+                         "sampled recipe of docs/theory.md §6: number of uniform points of Omega with OCP "
+                         "solves of V_k (0 = off)",
+                         &O::ocp_samples, at_least(0)),
        integer_option<O>("ocp_horizon", "60", "largest horizon k of the sampled recipe", &O::ocp_horizon,
                          at_least(2)),
        number_option<O>("omega", "0.12", "half-width of Omega = [-omega, omega]^nx for the sampled recipe",
@@ -73,14 +74,15 @@ void riccati_recipe(NoneCertification& t) {
     const int n_riccati = horizon::grune_min_horizon(gammas);
     if (n_riccati > 0) {
       c.horizon = n_riccati;
-      c.set(
-          "horizon_riccati", n_riccati,
-          "smallest N with Grune's alpha_N > 0, gamma_k = Riccati gamma_k of the linearisation (docs/theory.md §6)");
+      c.set("horizon_riccati", n_riccati,
+            "smallest N with Grune's alpha_N > 0, gamma_k = Riccati gamma_k of the linearisation "
+            "(docs/theory.md §6)");
       c.set("gamma_at_horizon", gammas[static_cast<std::size_t>(n_riccati - 1)],
             "gamma_N at N = horizon_riccati");
       c.set("alpha_at_horizon", horizon::grune_alpha(gammas, n_riccati), "alpha_N at N = horizon_riccati");
       c.horizon_source =
-          "Grune's sharp alpha_N > 0 (docs/theory.md §6) with gamma_k = lambda_max(Q^-1/2 P_k Q^-1/2) from the "
+          "Grune's sharp alpha_N > 0 (docs/theory.md §6) with gamma_k = lambda_max(Q^-1/2 P_k Q^-1/2) from "
+          "the "
           "Riccati iterates P_k of the linearisation at the origin (P_0 = 0): exact local recipe";
     } else {
       c.horizon_source =
@@ -236,8 +238,9 @@ void sampled_recipe(NoneCertification& t) {
   try {
     const int n_sampled = horizon::grune_min_horizon(s.gamma);
     if (n_sampled > 0) {
-      t.c.set("horizon_sampled", n_sampled,
-              "smallest N with alpha_N > 0 for the sampled gamma_k = max_x V_k(x) / l(x, 0) (docs/theory.md §6)");
+      t.c.set(
+          "horizon_sampled", n_sampled,
+          "smallest N with alpha_N > 0 for the sampled gamma_k = max_x V_k(x) / l(x, 0) (docs/theory.md §6)");
     } else {
       t.notes.push_back(fmt::format("sampled recipe: no N <= {} has alpha_N > 0", o.ocp_horizon));
     }

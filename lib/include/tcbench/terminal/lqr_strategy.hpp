@@ -48,7 +48,8 @@ struct LqrOptionFields {
 ///    Assumption 3 with N = 0); also gamma_sampled (max over the samples) and gamma_uniform =
 ///    gamma / (1 - c_used), the bound of V_N' / l for every horizon N' along admissible K-rollouts
 ///    (theory §5.3 item 4), reported, not used.
-///  * epsilon = min{epsilon_omega, epsilon_one_step}: B_eps inside Omega (theory §5.3, epsilon item 1) and one-step
+///  * epsilon = min{epsilon_omega, epsilon_one_step}: B_eps inside Omega (theory §5.3, epsilon item 1) and
+///  one-step
 ///    admissibility (x, Kx) in X x U on B_eps (Assumption 4; exact closed form, lqr_local::epsilon_one_step).
 ///  * vbar: option, default max over the state box of l(x, 0) (theory §9 item 1).
 ///  * n0, horizon = seed_horizon(gamma, epsilon, vbar, c_used, reading B) when c_used < 1 (theory §5.2,
