@@ -7,14 +7,14 @@
 #include <fstream>
 #include <string>
 
-#include "tcbench/compare/benchmark_comparison.hpp"
-#include "tcbench/compare/benchmark_file.hpp"
-#include "tcbench/compare/compare_settings.hpp"
-#include "tcbench/compare/results_comparison.hpp"
+#include "compare/benchmark_comparison.hpp"
+#include "compare/benchmark_file.hpp"
+#include "compare/compare_settings.hpp"
+#include "compare/results_comparison.hpp"
+#include "stats/mann_whitney.hpp"
+#include "stats/sign_test.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
-#include "tcbench/stats/mann_whitney.hpp"
-#include "tcbench/stats/sign_test.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "test_support.hpp"
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "stats/mann_whitney.hpp"
 #include "tcbench/error.hpp"
-#include "tcbench/stats/mann_whitney.hpp"
 
 namespace tcbench::stats {
 namespace {

@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "tcbench/compare/benchmark_comparison.hpp"
-#include "tcbench/compare/compare_settings.hpp"
-#include "tcbench/compare/results_comparison.hpp"
+#include "compare/benchmark_comparison.hpp"
+#include "compare/compare_settings.hpp"
+#include "compare/results_comparison.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"

@@ -1,4 +1,4 @@
-#include "tcbench/compare/benchmark_comparison.hpp"
+#include "compare/benchmark_comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
+#include "stats/mann_whitney.hpp"
 #include "tcbench/enum_names.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/report/markdown.hpp"
-#include "tcbench/stats/mann_whitney.hpp"
 
 namespace tcbench {
 namespace {

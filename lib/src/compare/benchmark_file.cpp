@@ -1,4 +1,4 @@
-#include "tcbench/compare/benchmark_file.hpp"
+#include "compare/benchmark_file.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "tcbench/compare/compare_settings.hpp"
+#include "compare/compare_settings.hpp"
 
 #include <cmath>
 

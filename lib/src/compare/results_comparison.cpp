@@ -1,4 +1,4 @@
-#include "tcbench/compare/results_comparison.hpp"
+#include "compare/results_comparison.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
+#include "stats/sign_test.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/report/markdown.hpp"
-#include "tcbench/stats/sign_test.hpp"
 
 namespace tcbench {
 namespace {

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <utility>
 
+#include "one_line.hpp"
 #include "tcbench/error.hpp"
-#include "tcbench/one_line.hpp"
 
 namespace tcbench {
 namespace {

@@ -1,4 +1,4 @@
-#include "tcbench/io/process.hpp"
+#include "io/process.hpp"
 
 #include <sys/wait.h>
 

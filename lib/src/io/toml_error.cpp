@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "tcbench/one_line.hpp"
+#include "one_line.hpp"
 
 namespace tcbench {
 

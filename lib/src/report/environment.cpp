@@ -17,9 +17,9 @@
 #include <thread>
 #include <utility>
 
+#include "io/process.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
-#include "tcbench/io/process.hpp"
 
 namespace tcbench {
 namespace {

@@ -8,9 +8,9 @@
 #include <string_view>
 #include <utility>
 
+#include "io/process.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
-#include "tcbench/io/process.hpp"
 #include "tcbench/report/plots.hpp"
 
 namespace tcbench {

@@ -1,4 +1,4 @@
-#include "tcbench/stats/mann_whitney.hpp"
+#include "stats/mann_whitney.hpp"
 
 #include <algorithm>
 #include <cmath>

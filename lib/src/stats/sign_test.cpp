@@ -1,4 +1,4 @@
-#include "tcbench/stats/sign_test.hpp"
+#include "stats/sign_test.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,7 +12,7 @@
 ///
 /// Everything else is an error: tcbench::Error with what() exactly "SOURCE:LINE: what is wrong",
 /// LINE being the 1-based physical line (LF-counted) of the problem, on one line (control characters
-/// in quoted text escaped, tcbench/one_line.hpp):
+/// in quoted text escaped, lib/src/one_line.hpp):
 ///   * "empty file: no header row"                     (no bytes, or only a byte-order mark)
 ///   * "NUL byte (binary data?)", "control character 0xNN", "invalid UTF-8 byte 0xNN"
 ///                                                     (any byte other than TAB, LF, CR below 0x20,

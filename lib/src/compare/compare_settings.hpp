@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "tcbench/compare/benchmark_file.hpp"
+#include "compare/benchmark_file.hpp"
 #include "tcbench/io/toml_error.hpp"
 
 namespace tcbench {

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "tcbench/compare/benchmark_file.hpp"
-#include "tcbench/compare/compare_settings.hpp"
+#include "compare/benchmark_file.hpp"
+#include "compare/compare_settings.hpp"
 
 namespace tcbench {
 

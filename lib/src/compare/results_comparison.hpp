@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "tcbench/compare/benchmark_comparison.hpp"
-#include "tcbench/compare/compare_settings.hpp"
+#include "compare/benchmark_comparison.hpp"
+#include "compare/compare_settings.hpp"
 #include "tcbench/io/csv.hpp"
 
 namespace tcbench {
