@@ -4,6 +4,19 @@
 ///
 /// A System is immutable after construction and shared read-only across threads. All evaluation
 /// methods write into caller-provided storage so that solver callbacks never allocate.
+///
+/// The contract of an implementation (a user's model as well; make_autodiff_system in
+/// systems/autodiff_system.hpp fulfils all of it from the dynamics alone, docs/extending.md):
+///  * step, linearize and lambda_hessian are const and may run on any number of threads at once on
+///    the same object (a sweep shares one System between all its workers): no mutable state, no
+///    caches without their own synchronisation.
+///  * They run inside Ipopt's callbacks, once or more per iteration of every OCP solve: they must not
+///    allocate on the heap and must not throw.
+///    A value that is not finite is allowed (Ipopt cuts back such a step).
+///  * linearize and lambda_hessian are exact derivatives of step (Ipopt uses them as the exact
+///    Jacobian and Hessian); lambda_hessian is symmetric and includes the u-u and x-u blocks.
+///  * name() is the name the system is registered under; nx, nu, the boxes and parameters() (echoed in
+///    reports) never change.
 
 #include <string>
 #include <utility>

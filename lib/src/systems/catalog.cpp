@@ -173,12 +173,23 @@ std::optional<SystemInfo> find_system(const std::string& name) {
   return std::nullopt;
 }
 
-Problem make_problem(const std::string& name, const ParameterOverrides& overrides) {
-  if (const auto e = registry().find(name)) return e->make(resolve(e->info, overrides));
+namespace {
+
+Entry find_entry(const std::string& name) {
+  if (auto e = registry().find(name)) return std::move(*e);
   throw Error(fmt::format("unknown system '{}' (valid: {})", name, fmt::join(system_names(), ", ")));
 }
 
-namespace detail {
+}  // namespace
+
+Problem make_problem(const std::string& name, const ParameterOverrides& overrides) {
+  const Entry e = find_entry(name);
+  return e.make(resolve(e.info, overrides));
+}
+
+ResolvedParameters resolve_parameters(const std::string& name, const ParameterOverrides& overrides) {
+  return resolve(find_entry(name).info, overrides);
+}
 
 std::vector<Parameter> parameter_list(const ResolvedParameters& p) {
   std::vector<Parameter> out;
@@ -186,5 +197,4 @@ std::vector<Parameter> parameter_list(const ResolvedParameters& p) {
   return out;
 }
 
-}  // namespace detail
 }  // namespace tcbench

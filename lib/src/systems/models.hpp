@@ -9,7 +9,7 @@
 namespace tcbench::detail {
 
 /// The parameters as the system echoes them (System::parameters), by name.
-std::vector<Parameter> parameter_list(const ResolvedParameters& p);
+using ::tcbench::parameter_list;
 
 Problem make_orbital(const ResolvedParameters& p);
 Problem make_chen_allgower(const ResolvedParameters& p);

@@ -42,12 +42,21 @@ using ParameterOverrides = std::map<std::string, double>;
 using ResolvedParameters = std::map<std::string, double>;
 /// Builds the problem from its resolved parameters; may throw tcbench::Error for a combination of
 /// values it cannot model (with a message naming the parameter as "parameter 'NAME'").
+///
+/// The contract of a factory (docs/extending.md): it is called with every parameter present and of
+/// its kind; the Problem it returns is immutable and shared read-only by every thread of a sweep
+/// (the System's evaluations are const and thread-safe and write into the caller's storage without
+/// allocating: make_autodiff_system gives all of that); the same parameters give the same problem;
+/// the System's name is the registered name; the stage cost's Q and R are nx x nx and nu x nu.
 using SystemFactory = std::function<Problem(const ResolvedParameters&)>;
 
 /// Adds a problem to the registry. Thread-safe. Throws tcbench::Error when the name is empty, not of
 /// [A-Za-z0-9_.-], or already registered, when a parameter name is empty or repeated, or when a
 /// default is not finite or not of its own kind; nothing is registered then.
 void register_system(SystemInfo info, SystemFactory make);
+
+/// The parameters as a System echoes them in reports (System::parameters), in name order.
+std::vector<Parameter> parameter_list(const ResolvedParameters& parameters);
 
 /// All registered problems: the built-ins in a fixed order, then the user's in registration order.
 std::vector<SystemInfo> system_catalog();
@@ -59,5 +68,9 @@ std::optional<SystemInfo> find_system(const std::string& name);
 /// Builds a problem by name with parameter overrides. Throws tcbench::Error on an unknown name,
 /// an unknown parameter, or a parameter value outside its valid range.
 Problem make_problem(const std::string& name, const ParameterOverrides& overrides = {});
+
+/// Every parameter of the problem: its defaults with the overrides applied, checked as make_problem
+/// checks them (what a suite's scenarios carry and a saved terminal cost records).
+ResolvedParameters resolve_parameters(const std::string& name, const ParameterOverrides& overrides = {});
 
 }  // namespace tcbench

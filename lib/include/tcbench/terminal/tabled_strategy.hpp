@@ -9,8 +9,10 @@
 ///   TrainedTerminal train_terminal(const Problem& problem, const MyStrategy::Options& options);
 ///
 /// Its Options are the fields with the table's defaults, validated on construction; the table is
-/// also what `tcbench list` prints and what option parsing reads (register_tabled_strategy).
+/// also what `tcbench list` prints and what option parsing reads (factory(), and
+/// register_tabled_strategy for a user's strategy).
 
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -46,9 +48,23 @@ class TabledStrategy final : public Strategy {
     out.validate();
     return out;
   }
+  /// The registry's factory: the strategy with the options read by its table.
+  static StrategyFactory factory() {
+    return [](const StrategyOptions& options) -> std::unique_ptr<Strategy> {
+      return std::make_unique<TabledStrategy>(
+          from(OptionReader(option_table().strategy(), options, option_infos())));
+    };
+  }
 
  private:
   Options options_;
 };
+
+/// Registers the TabledStrategy `S` under the name, description and options of its table, with the
+/// codec of its costs (optional); see register_strategy for the checks.
+template <class S>
+void register_tabled_strategy(TerminalCostCodec codec = {}) {
+  register_strategy(S::option_table().info(), S::factory(), std::move(codec));
+}
 
 }  // namespace tcbench

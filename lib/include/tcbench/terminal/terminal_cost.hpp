@@ -4,6 +4,19 @@
 ///
 /// Implementations are immutable after training and shared read-only by all threads; evaluation
 /// writes into caller-provided storage and must not allocate (it runs inside solver callbacks).
+///
+/// The contract of an implementation (a user's strategy's as well; docs/extending.md):
+///  * value, gradient and hessian are const and run concurrently on the same object from every
+///    worker thread of a sweep: no mutable members (scratch space, if any, per thread, as
+///    LqrFiniteTailCost does).
+///  * They run inside Ipopt's callbacks: no heap allocation (tests/terminal_allocation_test.cpp counts
+///    those of the learned costs), no exceptions; a value that is not finite is allowed.
+///  * gradient and hessian are the exact derivatives of value; the Hessian is dense, symmetric, nx x nx.
+///  * The same x gives the same numbers, bit for bit, on every thread and in every run (results must
+///    not depend on the thread count).
+///  * describe() is a short formula for reports. Whatever the cost holds that defines it (matrices,
+///    weights) is what its strategy's codec saves (terminal/cost_codec.hpp), so that a cost read back
+///    from a file evaluates exactly like this one.
 
 #include <string>
 

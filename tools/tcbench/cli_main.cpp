@@ -1,0 +1,98 @@
+// tcbench::main (tcbench/cli/main.hpp): the command line of tcbench, which benchmarks terminal-cost
+// strategies for nonlinear MPC. One file per verb; this file only dispatches and turns errors into exit
+// codes (0 ok, 1 failure, 2 usage or input error); every error is printed as one line.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "cli_common.hpp"
+#include "one_line.hpp"
+#include "tcbench/cli/main.hpp"
+#include "tcbench/error.hpp"
+#include "tcbench/spelling.hpp"
+#include "tcbench/version.hpp"
+
+namespace {
+
+// CLI11's message, except for a first word that is no verb, where CLI11 would only say that a
+// subcommand is required.
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv,
+                                const std::vector<std::pair<std::string, tcbench::cli::Runner>>& verbs) {
+  std::vector<std::string> names;
+  for (const auto& verb : verbs) names.push_back(verb.first);
+  if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    const std::string word = tcbench::one_line(argv[1]);
+    if (auto best = tcbench::closest_name(word, names)) {
+      return fmt::format("unknown command '{}' (did you mean '{}'?)", word, *best);
+    }
+    return fmt::format("unknown command '{}' (commands: {})", word, fmt::join(names, ", "));
+  }
+  return tcbench::one_line(e.what());
+}
+
+// Runs `f` and turns what it throws into the exit code and the one line on stderr.
+template <class F>
+int reporting_errors(const F& f) {
+  using namespace tcbench::cli;
+  try {
+    return f();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    return kExitUsage;
+  } catch (const tcbench::Error& e) {
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tcbench: internal error: %s\n", tcbench::one_line(e.what()).c_str());
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+namespace tcbench {
+
+int main(int argc, char** argv) {
+  using namespace tcbench::cli;
+  CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", "tcbench"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tcbench " + std::string(kVersion));
+  const std::vector<std::pair<std::string, Runner>> verbs = {
+      {"list", add_list_command(app)},       {"simulate", add_simulate_command(app)},
+      {"horizon", add_horizon_command(app)}, {"train", add_train_command(app)},
+      {"run", add_run_command(app)},         {"merge", add_merge_command(app)},
+      {"compare", add_compare_command(app)},
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tcbench: %s\n", parse_error_message(e, argc, argv, verbs).c_str());
+    return kExitUsage;
+  }
+  return reporting_errors([&] {
+    for (const auto& [name, run] : verbs) {
+      if (app.got_subcommand(name)) return run();
+    }
+    return kExitUsage;
+  });
+}
+
+int main(int argc, char** argv, const std::function<void()>& setup) {
+  const int status = reporting_errors([&] {
+    if (setup) setup();
+    return cli::kExitOk;
+  });
+  return status == cli::kExitOk ? tcbench::main(argc, argv) : status;
+}
+
+}  // namespace tcbench
