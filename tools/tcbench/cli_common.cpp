@@ -44,13 +44,14 @@ StrategyOptions parse_key_values(const std::vector<std::string>& items, const st
   return out;
 }
 
-Problem ProblemArgs::problem() const {
-  ParameterOverrides overrides;
-  for (const auto& [k, v] : parse_key_values(system_parameters, "--param")) {
-    overrides[k] = parse_vector(v, "--param " + k)(0);
-  }
-  return make_problem(system, overrides);
+ParameterOverrides ProblemArgs::overrides() const {
+  ParameterOverrides out;
+  for (const auto& [k, v] : parse_key_values(system_parameters, "--param"))
+    out[k] = parse_vector(v, "--param " + k)(0);
+  return out;
 }
+
+Problem ProblemArgs::problem() const { return make_problem(system, overrides()); }
 
 void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
   cmd.add_option("--system", args.system, "System name (see 'tcbench list')")->required();

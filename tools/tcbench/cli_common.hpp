@@ -10,6 +10,7 @@
 
 #include "tcbench/linalg.hpp"
 #include "tcbench/problem.hpp"
+#include "tcbench/systems/catalog.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
 namespace tcbench::cli {
@@ -39,6 +40,8 @@ struct ProblemArgs {
 
   /// The problem with its --param overrides; throws on a bad name or value.
   [[nodiscard]] Problem problem() const;
+  /// The --param overrides.
+  [[nodiscard]] ParameterOverrides overrides() const;
   [[nodiscard]] StrategyOptions options() const { return parse_key_values(strategy_options, "--set"); }
 };
 

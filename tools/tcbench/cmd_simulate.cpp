@@ -9,10 +9,13 @@
 #include "cli_common.hpp"
 #include "tcbench/closed_loop.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/io/file_text.hpp"
+#include "tcbench/io/trajectory_csv.hpp"
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/reference.hpp"
 #include "tcbench/sweep/scenario_runner.hpp"
 #include "tcbench/systems/catalog.hpp"
+#include "terminal_file_args.hpp"
 
 namespace tcbench::cli {
 namespace {
@@ -26,6 +29,8 @@ struct SimulateArgs : ProblemArgs {
   int reference_horizon = 300;
   bool no_warm_start = false;
   std::vector<std::string> ipopt_options;
+  std::string terminal_file;  ///< --terminal-file: the trained cost instead of training
+  std::string trajectory;     ///< --trajectory: the closed loop as CSV
 };
 
 std::vector<double> to_std(const Vector& v) { return {v.data(), v.data() + v.size()}; }
@@ -129,6 +134,7 @@ int run_simulate(const SimulateArgs& a) {
   loop.convergence_tol = a.convergence_tol;
   loop.warm_start = !a.no_warm_start;
   if (auto msg = loop.validate()) throw UsageError(*msg);
+  if (!a.trajectory.empty()) check_writable(a.trajectory, "--trajectory");
 
   // Checked before training, which can take seconds.
   SolverSettings solver_settings;
@@ -140,9 +146,12 @@ int run_simulate(const SimulateArgs& a) {
   reference.horizon = a.reference_horizon;
   const Scenario scenario = simulated_scenario(a, problem, x0, solver_settings, loop, reference);
   IpoptOcpSolver solver(scenario.solver);
-  const TrainedTerminal trained = strategy->train(problem);
+  const TrainedTerminal trained =
+      a.terminal_file.empty() ? strategy->train(problem) : load_terminal_file(a, a.terminal_file, problem);
   const ReferenceResult ref = infinite_horizon_cost(problem, solver, x0, scenario.reference);
   const ScenarioOutcome out = run_scenario(scenario, problem, *trained.cost, solver, ref);
+  if (!a.trajectory.empty())
+    write_file_text(a.trajectory, trajectory_csv(out.loop, TrajectoryColumns::kWithSolves));
   if (a.json) {
     fmt::print("{}\n", outcome_json(a, out.record, trained, loop).dump(2));
   } else {
@@ -168,7 +177,18 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_flag("--no-warm-start", args->no_warm_start, "Solve every step from a cold start");
   cmd->add_option("--ipopt", args->ipopt_options,
                   "Ipopt option key=value for the closed-loop solves (repeatable)");
-  return [args] { return run_simulate(*args); };
+  cmd->get_option("--terminal")->required(false);
+  cmd->add_option(
+      "--terminal-file", args->terminal_file,
+      "Use the trained cost in this file (tcbench train --save) instead of --terminal and training");
+  cmd->add_option(
+      "--trajectory", args->trajectory,
+      "Write the closed loop to this CSV file: k, x, u, stage cost, solve status, iterations, solve time");
+  return [args] {
+    if (!args->terminal_file.empty()) take_terminal_from_file(*args, args->terminal_file);
+    if (args->terminal.empty()) throw UsageError("--terminal or --terminal-file is required");
+    return run_simulate(*args);
+  };
 }
 
 }  // namespace tcbench::cli

@@ -6,18 +6,22 @@
 
 #include "cli_common.hpp"
 #include "tcbench/systems/catalog.hpp"
+#include "terminal_file_args.hpp"
 
 namespace tcbench::cli {
 namespace {
 
 struct TrainArgs : ProblemArgs {
   bool json = false;
+  std::string save;
 };
 
 int run_train(const TrainArgs& a) {
   const Problem problem = a.problem();
   const auto strategy = make_strategy(a.terminal, a.options());
+  if (!a.save.empty()) check_can_save(a, a.save);
   const TrainedTerminal t = strategy->train(problem);
+  if (!a.save.empty()) save_terminal_file(a, a.save, t, problem);
   const Certificate& c = t.certificate;
   if (a.json) {
     nlohmann::json j;
@@ -41,6 +45,7 @@ int run_train(const TrainArgs& a) {
                         {"detail", s.detail}});
     }
     j["checks"] = checks;
+    if (!a.save.empty()) j["saved_to"] = a.save;
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
   }
@@ -52,6 +57,7 @@ int run_train(const TrainArgs& a) {
     fmt::print("  check {:<36} {} (worst margin {:.3g}) {}\n", s.name, s.passed ? "pass" : "FAIL",
                s.worst_margin, s.detail);
   }
+  if (!a.save.empty()) fmt::print("  saved to {}\n", a.save);
   return kExitOk;
 }
 
@@ -62,6 +68,10 @@ Runner add_train_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "Train a terminal-cost strategy offline and print its certificate");
   add_problem_options(*cmd, *args);
   cmd->add_flag("--json", args->json, "Print one JSON object");
+  cmd->add_option(
+      "--save", args->save,
+      "Write the trained cost and its certificate to this JSON file (for simulate --terminal-file "
+      "and a suite's terminal file = ...)");
   return [args] { return run_train(*args); };
 }
 

@@ -50,11 +50,13 @@ std::string canonical_system(const std::string& name, const ParameterOverrides& 
   return out;
 }
 
-std::string canonical_terminal(const std::string& name, const StrategyOptions& options) {
+std::string canonical_terminal(const std::string& name, const StrategyOptions& options,
+                               const TerminalFile* file) {
   std::string out = fmt::format("terminal.name={}\n", escape(name, false));
   for (const auto& [key, value] : options) {
     out += fmt::format("terminal.option.{}={}\n", escape(key, true), escape(value, false));
   }
+  if (file != nullptr) out += fmt::format("terminal.cost={}\n", file->cost_digest);
   return out;
 }
 

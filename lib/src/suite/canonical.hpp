@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "tcbench/io/terminal_file.hpp"
 #include "tcbench/linalg.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/systems/catalog.hpp"
@@ -21,8 +22,10 @@ std::string escape(std::string_view text, bool is_key);
 
 /// "system.name=...\nsystem.param.K=V\n..." with the parameters in name order.
 std::string canonical_system(const std::string& name, const ParameterOverrides& params);
-/// "terminal.name=...\nterminal.option.K=V\n..." with the options in name order.
-std::string canonical_terminal(const std::string& name, const StrategyOptions& options);
+/// "terminal.name=...\nterminal.option.K=V\n..." with the options in name order; for a cost read
+/// from a terminal file, then "terminal.cost=DIGEST" (TerminalFile::cost_digest).
+std::string canonical_terminal(const std::string& name, const StrategyOptions& options,
+                               const TerminalFile* file = nullptr);
 /// Every SolverSettings field that can change a result (not print_level), Ipopt options in name order.
 std::string canonical_solver(const SolverSettings& settings);
 

@@ -63,16 +63,16 @@ std::uint64_t fnv1a64(std::string_view text) {
 
 std::string scenario_canonical_text(const Scenario& s) {
   return std::string(kScenarioVersion) + detail::canonical_system(s.system_name, s.system_params) +
-         detail::canonical_terminal(s.terminal_name, s.terminal_options) +
+         detail::canonical_terminal(s.terminal_name, s.terminal_options, s.terminal_file.get()) +
          canonical_rest(s.horizon, s.x0, s.closed_loop, s.reference, detail::canonical_solver(s.solver));
 }
 
 std::string scenario_id(const Scenario& s) { return hex16(fnv1a64(scenario_canonical_text(s))); }
 
 std::string training_id(const Scenario& s) {
-  return hex16(fnv1a64(std::string(kTrainingVersion) +
-                       detail::canonical_system(s.system_name, s.system_params) +
-                       detail::canonical_terminal(s.terminal_name, s.terminal_options)));
+  return hex16(
+      fnv1a64(std::string(kTrainingVersion) + detail::canonical_system(s.system_name, s.system_params) +
+              detail::canonical_terminal(s.terminal_name, s.terminal_options, s.terminal_file.get())));
 }
 
 std::uint64_t scenario_seed(const std::string& id) { return splitmix64(fnv1a64(id)); }
@@ -117,7 +117,8 @@ std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
     const std::string system_part = detail::canonical_system(sys.name, sys.resolved_params);
     for (std::size_t ti = 0; ti < spec.terminals.size(); ++ti) {
       const TerminalSpec& term = spec.terminals[ti];
-      const std::string terminal_part = detail::canonical_terminal(term.name, term.resolved_options);
+      const std::string terminal_part =
+          detail::canonical_terminal(term.name, term.resolved_options, term.file.get());
       const std::string train = hex16(fnv1a64(std::string(kTrainingVersion) + system_part + terminal_part));
       const std::string prefix = std::string(kScenarioVersion) + system_part + terminal_part;
       for (std::size_t pi = 0; pi < profiles.size(); ++pi) {
@@ -133,6 +134,7 @@ std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
             s.terminal_label = term.label;
             s.terminal_name = term.name;
             s.terminal_options = term.resolved_options;
+            s.terminal_file = term.file;
             s.horizon = horizon;
             s.solver_profile = profiles[pi]->name;
             s.solver = profiles[pi]->settings;

@@ -34,8 +34,13 @@ void parse_systems(const TomlReader& r, const toml::table& root, SuiteSpec& spec
 InitialStateSpec parse_initial_states(const TomlReader& r, const toml::node& node, const std::string& path,
                                       const Problem& problem, std::uint64_t base_seed);
 
-/// [[terminal]] entries, each with its strategy options (the strategy is created to check them).
-void parse_terminals(const TomlReader& r, const toml::table& root, SuiteSpec& spec);
+/// [[terminal]] entries, each with its strategy options (the strategy is created to check them), or
+/// read from a terminal file; after the systems.
+void parse_terminals(const TomlReader& r, const toml::table& root, SuiteSpec& spec, SuiteOrigin origin);
+/// A [[terminal]] entry with `file`, the `index`-th: the file read (for an output copy, its copy)
+/// and checked against every system it runs on.
+TerminalSpec parse_file_terminal(const TomlReader& r, const toml::table& t, const std::string& path,
+                                 std::size_t index, const SuiteSpec& spec, SuiteOrigin origin);
 
 /// [studies] with its [[studies.curve]] entries; after systems and terminals.
 void parse_studies(const TomlReader& r, const toml::table& root, SuiteSpec& spec);

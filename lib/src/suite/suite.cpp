@@ -21,8 +21,18 @@ const SolverProfile* SuiteSpec::find_solver_profile(std::string_view profile_nam
   return nullptr;
 }
 
+bool TerminalSpec::runs_on(const SystemSpec& system) const {
+  return !file || (file->system == system.name && file->parameters == system.resolved_params);
+}
+
 const std::vector<int>& TerminalSpec::horizons_on(const SystemSpec& system) const {
+  static const std::vector<int> none;
+  if (!runs_on(system)) return none;
   return horizons.empty() ? system.horizons : horizons;
+}
+
+std::string output_copy_terminal_file(std::size_t index) {
+  return fmt::format("terminal_files/terminal-{}.json", index);
 }
 
 bool ReportSpec::shows(const std::string& system, const std::string& terminal, int horizon,
@@ -86,7 +96,7 @@ SuiteSpec parse(const detail::TomlReader& r, std::string_view text, SuiteOrigin 
   parse_solver_profiles(r, root, spec);
   if (const toml::node* h = root.get("horizons")) spec.horizons = parse_horizons(r, *h, "horizons");
   parse_systems(r, root, spec);
-  parse_terminals(r, root, spec);
+  parse_terminals(r, root, spec, origin);
   parse_studies(r, root, spec);
   parse_report_table(r, root, spec, origin);
   check_repeated_scenarios(r, spec);

@@ -40,7 +40,7 @@ namespace {
 
 [[nodiscard]] TerminalSpec parse_terminal(const TomlReader& r, const toml::table& t,
                                           const std::string& path) {
-  r.check_keys(t, path, {"name", "label", "options", "horizons"});
+  r.check_keys(t, path, {"name", "label", "options", "horizons", "file"});
   TerminalSpec s;
   read_entry_head(r, t, path, strategy_names(), "terminal strategy", s);
   const auto catalog = strategy_catalog();
@@ -66,20 +66,25 @@ namespace {
 
 }  // namespace
 
-void parse_terminals(const TomlReader& r, const toml::table& root, SuiteSpec& spec) {
+void parse_terminals(const TomlReader& r, const toml::table& root, SuiteSpec& spec, SuiteOrigin origin) {
   // Two terminals of the same content would repeat each other's scenarios.
   std::map<std::string, std::pair<std::size_t, std::string>> contents;  // content -> (index, label)
   const auto unique_content = [&](const TerminalSpec& s, const std::string& path) {
-    const auto [it, inserted] = contents.try_emplace(detail::canonical_terminal(s.name, s.resolved_options),
-                                                     contents.size(), s.label);
+    const auto [it, inserted] = contents.try_emplace(
+        detail::canonical_terminal(s.name, s.resolved_options, s.file.get()), contents.size(), s.label);
     if (inserted) return;
     r.fail(s.location, fmt::format("{} ('{}') has the same strategy and options as terminal[{}] ('{}'): its "
                                    "scenarios would repeat",
                                    path, s.label, it->second.first, it->second.second));
   };
+  std::size_t index = 0;
   spec.terminals = parse_labeled<TerminalSpec>(
       r, required_entries(r, root, "terminal"), "terminal", "name",
-      [&](const toml::table& t, const std::string& path) { return parse_terminal(r, t, path); },
+      [&](const toml::table& t, const std::string& path) {
+        const std::size_t i = index++;
+        return t.contains("file") ? parse_file_terminal(r, t, path, i, spec, origin)
+                                  : parse_terminal(r, t, path);
+      },
       unique_content);
 }
 

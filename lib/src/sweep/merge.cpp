@@ -166,6 +166,10 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
     if (fs::exists(first / name))
       fs::copy_file(first / name, fs::path(out) / name, fs::copy_options::overwrite_existing);
   }
+  // The suite's copy reads its terminal files from here (output_copy_terminal_file).
+  if (fs::exists(first / "terminal_files"))
+    fs::copy(first / "terminal_files", fs::path(out) / "terminal_files",
+             fs::copy_options::overwrite_existing | fs::copy_options::recursive);
   write_horizons_csv(out);
   return {rows.size(), results.duplicates};
 }

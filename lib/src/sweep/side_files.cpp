@@ -55,6 +55,15 @@ void write_curves(const fs::path& dir, const SuiteSpec& spec, const Trainings& t
   }
 }
 
+void write_terminal_files(const fs::path& dir, const SuiteSpec& spec) {
+  for (std::size_t i = 0; i < spec.terminals.size(); ++i) {
+    if (!spec.terminals[i].file) continue;
+    const fs::path path = dir / output_copy_terminal_file(i);
+    fs::create_directories(path.parent_path());
+    write_file_text(path, spec.terminals[i].file->text);
+  }
+}
+
 void write_quadratic_parts(const fs::path& path, const Trainings& trainings, int max_nx,
                            const std::vector<Problem>& problems, const SuiteSpec& spec) {
   std::vector<std::string> header{"system", "terminal", "strategy", "row"};

@@ -17,6 +17,10 @@ void write_certificates_csv(const std::filesystem::path& path, const Trainings& 
 /// is written only when that terminal was trained here (in this shard) and has the constants.
 void write_curves(const std::filesystem::path& dir, const SuiteSpec& spec, const Trainings& trainings);
 
+/// The files of the suite's terminals read from files, as DIR/terminal_files/terminal-INDEX.json
+/// (output_copy_terminal_file), where the report and `tcbench merge` read the suite's copy from.
+void write_terminal_files(const std::filesystem::path& dir, const SuiteSpec& spec);
+
 /// The quadratic part of every trained terminal cost at the origin, P = Hessian(V_f)(0) / 2 (for x'Px
 /// exactly P; for a learned cost the weights of its degree-2 features), one row of P per line.
 void write_quadratic_parts(const std::filesystem::path& path, const Trainings& trainings, int max_nx,

@@ -177,6 +177,7 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
   detail::write_quadratic_parts(c.dir / "quadratic_parts.csv", trainings, c.max_nx, c.problems, c.spec);
   if (!c.options.suite_text.empty()) write_file_text(c.dir / "suite.toml", c.options.suite_text);
   if (!c.spec.report.notes_text.empty()) write_file_text(c.dir / "notes.md", c.spec.report.notes_text);
+  detail::write_terminal_files(c.dir, c.spec);
   const Environment env = collect_environment(summary.threads, summary.timing_mode,
                                               EnvironmentOptions{c.options.source_dir, c.options.build_type});
   write_environment_file((c.dir / "environment.json").string(), env);

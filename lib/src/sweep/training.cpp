@@ -18,10 +18,13 @@ Trainings train_all(const std::vector<Scenario>& scenarios, const std::vector<Pr
     if (out.index_of.contains(s.training_id)) continue;
     out.index_of.emplace(s.training_id, out.list.size());
     Training t{s.system_label, s.terminal_label, s.terminal_name, nullptr, {}};
-    if (observer != nullptr) observer->on_training(s.system_label, s.terminal_label);
+    if (observer != nullptr && !s.terminal_file) observer->on_training(s.system_label, s.terminal_label);
     try {
+      // A terminal file's cost is read instead of trained (checked against the problem at parse time).
       t.trained = std::make_shared<const TrainedTerminal>(
-          make_strategy(s.terminal_name, s.terminal_options)->train(problems[s.system_index]));
+          s.terminal_file
+              ? restore_trained_terminal(*s.terminal_file, problems[s.system_index])
+              : make_strategy(s.terminal_name, s.terminal_options)->train(problems[s.system_index]));
     } catch (const std::exception& e) {
       t.error = e.what();
     }

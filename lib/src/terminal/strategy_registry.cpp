@@ -13,6 +13,7 @@
 #include "tcbench/terminal/none_strategy.hpp"
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/strategy.hpp"
+#include "terminal/builtin_cost_codecs.hpp"
 
 namespace tcbench {
 namespace {
@@ -20,20 +21,21 @@ namespace {
 struct Entry {
   StrategyInfo info;
   StrategyFactory make;
+  TerminalCostCodec codec;
 };
 
 // A TabledStrategy: its table names, describes and parses it.
 template <class S>
-Entry tabled_entry() {
-  return {S::option_table().info(), [](const StrategyOptions& options) -> std::unique_ptr<Strategy> {
-            return std::make_unique<S>(
-                S::from(OptionReader(S::option_table().strategy(), options, S::option_infos())));
-          }};
+Entry tabled_entry(TerminalCostCodec codec) {
+  return {S::option_table().info(), S::factory(), std::move(codec)};
 }
 
 void check_entry(const Entry& e, const std::vector<Entry>& registered) {
   const std::string& name = e.info.name;
   if (!e.make) throw Error(fmt::format("register_strategy: strategy '{}' has no factory", name));
+  if (static_cast<bool>(e.codec.save) != static_cast<bool>(e.codec.restore))
+    throw Error(
+        fmt::format("register_strategy: strategy '{}': a cost codec needs both save and restore", name));
   if (!detail::is_registry_name(name))
     throw Error(
         fmt::format("register_strategy: the name '{}' must be non-empty and of [A-Za-z0-9_.-]", name));
@@ -56,30 +58,52 @@ void check_entry(const Entry& e, const std::vector<Entry>& registered) {
 
 detail::NamedRegistry<Entry>& registry() {
   static detail::NamedRegistry<Entry> strategies(
-      {tabled_entry<NoneStrategy>(), tabled_entry<LqrStrategy>(), tabled_entry<LqrFiniteTailStrategy>(),
-       tabled_entry<AdpPolicyIteration>(), tabled_entry<ApproximateValueIteration>()},
+      {tabled_entry<NoneStrategy>(detail::zero_cost_codec()),
+       tabled_entry<LqrStrategy>(detail::quadratic_cost_codec()),
+       tabled_entry<LqrFiniteTailStrategy>(detail::finite_tail_cost_codec()),
+       tabled_entry<AdpPolicyIteration>(detail::basis_cost_codec()),
+       tabled_entry<ApproximateValueIteration>(detail::basis_cost_codec())},
       check_entry);
   return strategies;
 }
 
 }  // namespace
 
-void register_strategy(StrategyInfo info, StrategyFactory make) {
-  registry().add({std::move(info), std::move(make)});
+void register_strategy(StrategyInfo info, StrategyFactory make, TerminalCostCodec codec) {
+  registry().add({std::move(info), std::move(make), std::move(codec)});
 }
 
 std::vector<StrategyInfo> strategy_catalog() { return registry().infos(); }
 
 std::vector<std::string> strategy_names() { return registry().names(); }
 
-std::unique_ptr<Strategy> make_strategy(const std::string& name, const StrategyOptions& options) {
-  const auto e = registry().find(name);
+namespace {
+
+Entry find_entry(const std::string& name) {
+  auto e = registry().find(name);
   if (!e) {
     throw Error(
         fmt::format("unknown terminal strategy '{}' (valid: {})", name, fmt::join(strategy_names(), ", ")));
   }
-  (void)OptionReader(name, options, e->info.options);  // an undeclared key is refused here for every strategy
-  return e->make(options);
+  return std::move(*e);
 }
+
+}  // namespace
+
+std::unique_ptr<Strategy> make_strategy(const std::string& name, const StrategyOptions& options) {
+  const Entry e = find_entry(name);
+  (void)OptionReader(name, options, e.info.options);  // an undeclared key is refused here for every strategy
+  return e.make(options);
+}
+
+StrategyOptions resolve_strategy_options(const std::string& name, const StrategyOptions& options) {
+  const Entry e = find_entry(name);
+  (void)OptionReader(name, options, e.info.options);
+  StrategyOptions out = options;
+  for (const auto& o : e.info.options) out.emplace(o.name, o.default_value);
+  return out;
+}
+
+TerminalCostCodec cost_codec(const std::string& name) { return find_entry(name).codec; }
 
 }  // namespace tcbench

@@ -7,7 +7,8 @@
 /// scenario's canonical text (scenario_canonical_text): the system name and ALL its parameters
 /// (catalog defaults filled in, sorted by name), the strategy name and all its options (likewise),
 /// the horizon, x0 printed with round-trip precision, the closed-loop settings, the reference
-/// horizon and every field of the solver profile (Ipopt pass-through options sorted). Labels, file
+/// horizon and every field of the solver profile (Ipopt pass-through options sorted); for a cost read
+/// from a terminal file also the digest of the numbers that define it (not the file's name). Labels, file
 /// order, the x0 index, the profile's name and the thread count do not enter, so a reordered but
 /// equivalent suite gives the same ids, and a shard K/N selected by id is the same on every machine.
 /// Changing a library default changes the ids of the scenarios that rely on it, deliberately: the
@@ -18,6 +19,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +43,8 @@ struct Scenario {
   std::string terminal_label;
   std::string terminal_name;
   StrategyOptions terminal_options;  ///< resolved: every declared option of the strategy
+  /// The terminal file the cost is read from instead of training (TerminalSpec::file), or null.
+  std::shared_ptr<const TerminalFile> terminal_file;
 
   int horizon = 0;
   std::string solver_profile;  ///< name of the profile

@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -28,6 +29,7 @@
 #include "tcbench/closed_loop.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/horizon_curve.hpp"
+#include "tcbench/io/terminal_file.hpp"
 #include "tcbench/io/toml_error.hpp"
 #include "tcbench/linalg.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
@@ -96,13 +98,20 @@ struct SystemSpec : SuiteEntry {
 struct TerminalSpec : SuiteEntry {
   /// The options as written (TOML values converted to text, see docs/suite-format.md).
   StrategyOptions options;
-  /// Every declared option of the strategy: the catalog defaults with `options` applied.
+  /// Every declared option of the strategy: the catalog defaults with `options` applied (for a
+  /// terminal read from a file, the options it was trained with).
   StrategyOptions resolved_options;
   /// Horizons of this terminal on every system (`horizons` of the entry); empty: each system's own.
   /// Lets an expensive variant (e.g. another sample seed) run at a few horizons only.
   std::vector<int> horizons;
+  /// `file`: the trained cost read from a terminal file (io/terminal_file.hpp) instead of training;
+  /// null for a terminal that is trained. Checked against every system it runs on.
+  std::shared_ptr<const TerminalFile> file;
 
-  /// The horizons this terminal runs on `system`.
+  /// Whether this terminal runs on `system`: always, except that a terminal read from a file runs
+  /// only on the systems it was trained for (same name and parameters).
+  [[nodiscard]] bool runs_on(const SystemSpec& system) const;
+  /// The horizons this terminal runs on `system` (none where it does not run).
   [[nodiscard]] const std::vector<int>& horizons_on(const SystemSpec& system) const;
 };
 
@@ -198,12 +207,17 @@ struct SuiteSpec {
 };
 
 /// Where a suite file comes from. A sweep keeps a verbatim copy of its suite in the output directory
-/// (DIR/suite.toml) and the text of its [report] notes file beside it (DIR/notes.md), so that the
-/// report and `tcbench merge` can read the copy without the suite's original neighbours.
+/// (DIR/suite.toml), the text of its [report] notes file beside it (DIR/notes.md) and its terminal
+/// files in DIR/terminal_files/, so that the report and `tcbench merge` can read the copy without the
+/// suite's original neighbours.
 enum class SuiteOrigin {
-  kUserFile,    ///< [report] notes is a path relative to the suite file
-  kOutputCopy,  ///< [report] notes is read from notes.md next to the file
+  kUserFile,    ///< [report] notes and terminal files are paths relative to the suite file
+  kOutputCopy,  ///< they are read from notes.md and terminal_files/ next to the file
 };
+
+/// Where an output directory keeps the file of [[terminal]] entry `index` (0-based), relative to it:
+/// "terminal_files/terminal-INDEX.json".
+std::string output_copy_terminal_file(std::size_t index);
 
 /// Reads and parses a suite file; messages name the file as `path`. An unreadable file throws
 /// SuiteError at position 1:1.
