@@ -51,6 +51,8 @@ if(TCBENCH_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
+# tcbench/version.hpp is generated here (lib/CMakeLists.txt) and installed (cmake/install.cmake).
+set(TCBENCH_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/lib/generated/include)
 add_subdirectory(lib)
 add_subdirectory(tools)
 include(cmake/install.cmake)

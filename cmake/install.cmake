@@ -10,8 +10,10 @@ install(TARGETS tcbench_core tcbench_cli EXPORT tcbenchTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tcbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/ ${PROJECT_SOURCE_DIR}/tools/include/
-        ${TCBENCH_GENERATED_INCLUDE_DIR}/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+# The one generated header, named as a file: a directory variable that were empty here would make
+# install(DIRECTORY) copy the file system's root.
+install(FILES ${TCBENCH_GENERATED_INCLUDE_DIR}/tcbench/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tcbench)
 install(EXPORT tcbenchTargets NAMESPACE tcbench:: DESTINATION ${TCBENCH_INSTALL_CMAKEDIR})
 
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/tcbenchConfig.cmake.in

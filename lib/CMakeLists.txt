@@ -5,8 +5,8 @@ add_library(tcbench::core ALIAS tcbench_core)
 set_target_properties(tcbench_core PROPERTIES EXPORT_NAME core)
 # The public headers need C++20 (a consumer gets it with the target).
 target_compile_features(tcbench_core PUBLIC cxx_std_20)
-# tcbench/version.hpp is generated from the project version.
-set(TCBENCH_GENERATED_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+# tcbench/version.hpp is generated from the project version (into TCBENCH_GENERATED_INCLUDE_DIR, set
+# by the top-level CMakeLists.txt).
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in ${TCBENCH_GENERATED_INCLUDE_DIR}/tcbench/version.hpp
                @ONLY)
 # include/ holds the public headers (installed); src/ the sources and the private headers.
