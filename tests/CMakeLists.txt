@@ -3,12 +3,25 @@ include(GoogleTest)
 # One executable per tests/<unit>_test.cpp, so that a unit rebuilds and runs on its own:
 #   cmake --build build/dev --target systems_test && build/dev/tests/systems_test
 file(GLOB TCBENCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# The program of examples/ (a user's system and strategy on top of tcbench::cli), built here from the
+# same sources as the user's program the extension tests run; CI also builds it out of tree against
+# the installed package (.ci/run).
+file(GLOB TCBENCH_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
+add_executable(example_tcbench ${TCBENCH_EXAMPLE_SOURCES})
+target_link_libraries(example_tcbench PRIVATE tcbench::cli tcbench_warnings)
 foreach(source ${TCBENCH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE tcbench::core GTest::gtest_main GTest::gmock tcbench_warnings)
+  # registration_test calls tcbench::main in-process.
+  if(name STREQUAL "registration_test")
+    target_link_libraries(${name} PRIVATE tcbench::cli)
+  endif()
+  # Tests are white-box: they may include the private headers of lib/src as well.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
   target_compile_definitions(${name} PRIVATE TCBENCH_BINARY="$<TARGET_FILE:tcbench>"
+                                             TCBENCH_EXAMPLE_BINARY="$<TARGET_FILE:example_tcbench>"
                                              TCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} tcbench)
+  add_dependencies(${name} tcbench example_tcbench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()

@@ -63,21 +63,9 @@ class SweepTest : public ::testing::Test {
   }
   std::string dir(const std::string& name) const { return (root_ / name).string(); }
 
-  // results.csv without timing columns, rows sorted by scenario id.
+  // results.csv without timing columns, rows sorted.
   static std::vector<std::vector<std::string>> comparable(const std::string& d) {
-    const CsvTable t = read_csv_file(d + "/results.csv");
-    std::vector<std::size_t> keep;
-    for (std::size_t c = 0; c < t.header.size(); ++c) {
-      if (!t.header[c].ends_with("_s")) keep.push_back(c);
-    }
-    std::vector<std::vector<std::string>> rows;
-    for (const auto& row : t.rows) {
-      std::vector<std::string> r;
-      for (auto c : keep) r.push_back(row[c]);
-      rows.push_back(r);
-    }
-    std::sort(rows.begin(), rows.end());
-    return rows;
+    return test::results_without_timings(d);
   }
 
   // report.md with the timings blanked (the cells under "(ms)" headers, the rows of `*_s` quantities)

@@ -1,0 +1,183 @@
+// A user's terminal-cost strategy, "scaled-lqr": V_f(x) = alpha x'Px with P the DARE solution of the
+// linearisation at the origin and alpha >= 1 an option. Scaling the LQR cost up buys a margin in its
+// decrease, V_f(f(x, Kx)) - V_f(x) + l(x, Kx) = (1 - alpha) l(x, Kx) on a linear model, which the
+// nonlinearity eats into away from the origin; the certificate measures how much of it is left.
+//
+// The pieces a strategy has (docs/extending.md): its terminal cost (a TerminalCost that is const,
+// thread-safe and does not allocate), its options declared once in an option table, a training
+// function that returns the cost with its certificate, and a codec so that `tcbench train --save`
+// can keep the trained cost.
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <tcbench/horizon.hpp>
+#include <tcbench/lqr.hpp>
+#include <tcbench/random.hpp>
+#include <tcbench/stopwatch.hpp>
+#include <tcbench/terminal/cost_codec.hpp>
+#include <tcbench/terminal/option_table.hpp>
+#include <tcbench/terminal/sampling.hpp>
+#include <tcbench/terminal/tabled_strategy.hpp>
+
+#include "extensions.hpp"
+
+namespace example {
+
+using tcbench::Matrix;
+using tcbench::VectorView;
+
+/// V_f(x) = alpha x'Px. Evaluations write into the caller's storage and allocate nothing: they run
+/// inside Ipopt's callbacks, on every worker thread at once.
+class ScaledQuadraticCost final : public tcbench::TerminalCost {
+ public:
+  ScaledQuadraticCost(Matrix P, double alpha) : P_(std::move(P)), alpha_(alpha) {}
+
+  [[nodiscard]] double value(const VectorView& x) const override {
+    double v = 0.0;
+    for (Eigen::Index j = 0; j < x.size(); ++j) v += x(j) * P_.col(j).dot(x);
+    return alpha_ * v;
+  }
+  void gradient(const VectorView& x, tcbench::VectorOut g) const override {
+    g.noalias() = (2.0 * alpha_) * (P_ * x);
+  }
+  void hessian(const VectorView&, tcbench::MatrixOut H) const override { H = (2.0 * alpha_) * P_; }
+  [[nodiscard]] std::string describe() const override { return fmt::format("{} x'Px", alpha_); }
+
+  [[nodiscard]] const Matrix& P() const { return P_; }
+  [[nodiscard]] double alpha() const { return alpha_; }
+
+ private:
+  Matrix P_;
+  double alpha_;
+};
+
+/// The option fields; ScaledLqrStrategy::Options gives them the table's defaults.
+struct ScaledLqrOptionFields {
+  double alpha;
+  double omega;
+  int samples;
+  std::uint64_t seed;
+};
+
+using ScaledLqrStrategy = tcbench::TabledStrategy<ScaledLqrOptionFields>;
+
+// Found by argument-dependent lookup: the strategy's name, description and options, declared once.
+const tcbench::OptionTable<ScaledLqrOptionFields>& option_table_of(
+    std::type_identity<ScaledLqrOptionFields>) {
+  using O = ScaledLqrOptionFields;
+  const tcbench::ValueCheck<double> at_least_one = [](const double& v) -> tcbench::Complaint {
+    if (v >= 1.0 && std::isfinite(v)) return std::nullopt;
+    return fmt::format("must be a finite number >= 1, got {}", v);
+  };
+  static const tcbench::OptionTable<O> table(
+      "scaled-lqr",
+      "V_f = alpha x'Px, P the DARE solution of the linearisation (tcbench's examples/scaled_lqr.cpp)",
+      tcbench::OptionMessageStyle::kQuoted,
+      {tcbench::number_option<O>("alpha", "2", "factor on the LQR cost x'Px (>= 1)", &O::alpha, at_least_one),
+       tcbench::number_option<O>("omega", "0.2",
+                                 "half-width of the box [-omega, omega]^nx where the decrease is checked",
+                                 &O::omega, tcbench::positive()),
+       tcbench::integer_option<O>("samples", "500", "uniform check points of the box (plus its vertices)",
+                                  &O::samples, tcbench::at_least(1)),
+       tcbench::seed_option<O>("seed", "1", "seed of the check points", &O::seed)});
+  return table;
+}
+
+namespace {
+
+// max over the points of the decrease defect [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0).
+double max_defect(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
+                  const ScaledQuadraticCost& V, const Matrix& points) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    const tcbench::Vector x = points.col(j), u = lqr.K * x;
+    const double l0 = problem.cost.state_part(x);
+    if (!(l0 > 0.0)) continue;
+    const double defect = (V.value(problem.system->f(x, u)) - V.value(x) + problem.cost.value(x, u)) / l0;
+    worst = std::max(worst, std::isfinite(defect) ? defect : std::numeric_limits<double>::infinity());
+  }
+  return worst;
+}
+
+// The certificate: the constants of the seed's Theorem 5 (as "lqr" has them) for alpha x'Px, and the
+// self-check that the cost decreases along the LQR law on the check points.
+void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, const ScaledQuadraticCost& V,
+             const ScaledLqrStrategy::Options& o, tcbench::Certificate& c) {
+  const int n = problem.nx();
+  const Matrix& Q = problem.cost.Q();
+  const tcbench::Box omega = tcbench::Box::uniform(n, -o.omega, o.omega);
+  tcbench::SeededGenerator generator(o.seed);
+  Matrix points(n, o.samples + (1 << n));
+  points << tcbench::uniform_points(generator, omega, o.samples), tcbench::box_vertices(omega);
+  const double defect = max_defect(problem, lqr, V, points);
+  const double gamma =
+      o.alpha * Eigen::GeneralizedSelfAdjointEigenSolver<Matrix>(lqr.P, Q).eigenvalues().maxCoeff();
+  const double epsilon = o.omega * o.omega / Q.inverse().diagonal().maxCoeff();
+  double vbar = 0.0;
+  const Matrix corners = tcbench::box_vertices(problem.system->state_box());
+  for (Eigen::Index j = 0; j < corners.cols(); ++j)
+    vbar = std::max(vbar, problem.cost.state_part(corners.col(j)));
+  c.set("alpha", o.alpha, "option alpha");
+  c.set(
+      "c_sampled", defect,
+      fmt::format("max over {} uniform points and the vertices of [-{}, {}]^nx of [V_f(f(x, Kx)) - V_f(x) + "
+                  "l(x, Kx)] / l(x, 0)",
+                  o.samples, o.omega, o.omega));
+  c.set("gamma", gamma, "alpha lambda_max(Q^-1/2 P Q^-1/2) = sup_x V_f(x) / l(x, 0)");
+  c.set("epsilon", epsilon, "largest eps with {x'Qx <= eps} inside the check box");
+  c.set("vbar", vbar, "max over the state box of l(x, 0)");
+  c.checks.push_back({"decrease_on_samples", defect <= 1e-12, -defect,
+                      "V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) on every check point; margin = -c_sampled"});
+  const double c_used = std::max(defect, 0.0);
+  if (!(c_used < 1.0)) {
+    c.horizon_source = fmt::format("not computed: c_sampled = {:.3g} >= 1", defect);
+    return;
+  }
+  try {
+    c.horizon = tcbench::horizon::seed_horizon(gamma, epsilon, vbar, c_used, tcbench::horizon::Reading::kB);
+    c.horizon_source = "seed's Theorem 5, reading B, with c = max(c_sampled, 0) (as strategy lqr)";
+  } catch (const tcbench::Error& e) {
+    c.horizon_source = fmt::format("not computed: {}", e.what());
+  }
+}
+
+// How trained costs become JSON and back: the numbers that define V_f are alpha and P.
+tcbench::TerminalCostCodec scaled_quadratic_codec() {
+  return {[](const tcbench::TerminalCost& cost) {
+            const auto* c = dynamic_cast<const ScaledQuadraticCost*>(&cost);
+            if (c == nullptr) throw tcbench::Error("scaled-lqr: not a ScaledQuadraticCost");
+            return nlohmann::json{{"alpha", c->alpha()}, {"P", tcbench::json_matrix(c->P())}};
+          },
+          [](const tcbench::Problem& problem,
+             const tcbench::CostFields& f) -> std::shared_ptr<const tcbench::TerminalCost> {
+            const double alpha = f.number("alpha");
+            if (alpha < 1.0) f.fail("alpha", fmt::format("must be >= 1, got {}", alpha));
+            return std::make_shared<const ScaledQuadraticCost>(f.matrix("P", problem.nx(), problem.nx()),
+                                                               alpha);
+          }};
+}
+
+}  // namespace
+
+// Found by argument-dependent lookup: what ScaledLqrStrategy::train runs.
+tcbench::TrainedTerminal train_terminal(const tcbench::Problem& problem,
+                                        const ScaledLqrStrategy::Options& options) {
+  const tcbench::Stopwatch watch;
+  const tcbench::LqrSolution lqr = tcbench::lqr_at_origin(problem);
+  auto cost = std::make_shared<const ScaledQuadraticCost>(lqr.P, options.alpha);
+  tcbench::TrainedTerminal t;
+  t.strategy = t.certificate.strategy = ScaledLqrStrategy::option_table().strategy();
+  certify(problem, lqr, *cost, options, t.certificate);
+  t.cost = std::move(cost);
+  t.offline_time_s = watch.wall_s();
+  t.offline_cpu_s = watch.cpu_s();
+  return t;
+}
+
+void register_scaled_lqr() { tcbench::register_tabled_strategy<ScaledLqrStrategy>(scaled_quadratic_codec()); }
+
+}  // namespace example
