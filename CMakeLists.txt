@@ -50,8 +50,12 @@ if(TCBENCH_SANITIZE)
   target_compile_definitions(tcbench_warnings INTERFACE TCBENCH_SANITIZED=1)
 endif()
 
+include(GNUInstallDirs)
+# tcbench/version.hpp is generated here (lib/CMakeLists.txt) and installed (cmake/install.cmake).
+set(TCBENCH_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/lib/generated/include)
 add_subdirectory(lib)
 add_subdirectory(tools)
+include(cmake/install.cmake)
 if(TCBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

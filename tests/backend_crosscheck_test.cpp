@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "tcbench/compare/results_comparison.hpp"
+#include "compare/results_comparison.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "test_support.hpp"

@@ -1,4 +1,4 @@
-#include "tcbench/compare/results_comparison.hpp"
+#include "compare/results_comparison.hpp"
 
 #include <cmath>
 #include <limits>
@@ -8,11 +8,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "stats/sign_test.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/report/markdown.hpp"
-#include "tcbench/stats/sign_test.hpp"
 
 namespace tcbench {
 namespace {
