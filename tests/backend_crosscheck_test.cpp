@@ -97,7 +97,9 @@ TEST(BackendCrossCheck, ProfileAxisGivesTheSameClosedLoopsOnBothBackEnds) {
     const auto& b = t.rows[by_backend.at("riccati")];
     for (std::size_t c = 0; c < t.header.size(); ++c) {
       const std::string& name = t.header[c];
-      if (is_timing_column(name) || name == "scenario_id" || name == "solver_profile" || name == "backend")
+      // A failed loop's message names its first failed solve's status in the back end's own words.
+      if (is_timing_column(name) || name == "scenario_id" || name == "solver_profile" || name == "backend" ||
+          name == "message")
         continue;
       EXPECT_TRUE(fields_agree(a[c], b[c], 1e-6, 1e-9))
           << key << " " << name << ": " << a[c] << " vs " << b[c];

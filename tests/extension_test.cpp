@@ -115,9 +115,12 @@ TEST_F(ExtensionSuite, UserAdditionsRunBesideBuiltInsAndAppearEverywhere) {
   EXPECT_EQ(certificates.rows[1][column("alpha")], "1.5");
   EXPECT_EQ(certificates.rows[1][column("checks_passed")], "true");
   EXPECT_FALSE(certificates.rows[1][column("horizon")].empty());
-  EXPECT_NE(text("j1/horizons.csv").find("pendulum,scaled-lqr,scaled-lqr,1,2;6,"), std::string::npos);
-  EXPECT_NE(text("j1/horizons.csv").find("double-integrator,scaled-lqr,scaled-lqr,1,2;6,"),
-            std::string::npos);
+  EXPECT_NE(text("j1/horizons.csv").find("pendulum,scaled-lqr,scaled-lqr,default,0,converges,grid,2;6,"),
+            std::string::npos)
+      << text("j1/horizons.csv");
+  EXPECT_NE(
+      text("j1/horizons.csv").find("double-integrator,scaled-lqr,scaled-lqr,default,0,converges,grid,2;6,"),
+      std::string::npos);
 
   const std::string report = text("j1/report.md");
   EXPECT_NE(report.find("## System `pendulum`"), std::string::npos);

@@ -105,10 +105,12 @@ ComparedColumns compared_columns(const CsvTable& base, const CsvTable& candidate
                                  ResultsComparison& out) {
   // The back end's column decides the pairing (a file without it holds Ipopt rows, backends_of), so it
   // is no difference; across back ends the ids differ by design, and iteration counts are the solvers'
-  // work, which differs where a failing solve takes another path to its (equal) status.
+  // work, which differs where a failing solve takes another path to its (equal) status; the message of a
+  // failed loop names the first failed solve's status in the back end's own words (Ipopt may say
+  // infeasible where the Riccati back end hits its iteration limit at the same step).
   const auto role = [&](const std::string& name) {
     if (name == kBackendColumn || (across_backends && name == kScenarioIdColumn)) return 0;
-    if (across_backends && name == kIterationsColumn) return 3;
+    if (across_backends && (name == kIterationsColumn || name == "message")) return 3;
     return is_timing(name) ? 2 : 1;
   };
   ComparedColumns columns;
@@ -193,8 +195,9 @@ std::string render_results_comparison(const ResultsComparison& comparison, const
   const std::string key = fmt::format("{}", fmt::join(comparison.key_columns, "/"));
   if (comparison.base_backends != comparison.new_backends) {
     out += fmt::format(
-        "Back ends {} (base) and {} (new): rows paired by {}; scenario ids not compared, and `{}` (the "
-        "solvers' work) only counted: it differs in {} of the {} rows.\n\n",
+        "Back ends {} (base) and {} (new): rows paired by {}; scenario ids not compared, and `{}` and "
+        "`message` (the solvers' work, and a failed loop's solver status in the back end's own words) only "
+        "counted: they differ in {} of the {} rows.\n\n",
         comparison.base_backends, comparison.new_backends, key, kIterationsColumn,
         comparison.statistics_differ, comparison.rows_compared);
   }
