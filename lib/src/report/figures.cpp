@@ -102,8 +102,31 @@ Figure min_horizon_figure(const std::string& name, const std::string& system,
   return single_panel(name, fmt::format("{}: minimal horizons", system), std::move(p));
 }
 
+namespace {
+
+// The finite bounds of component `i` (0-based) of `box` as one series: two horizontal segments over
+// [k_first, k_last], a gap between them; empty when both bounds are infinite.
+Series bound_series(const Box& box, int i, double k_first, double k_last) {
+  Series s;
+  s.title = "bounds";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double b : {box.lower(i), box.upper(i)}) {
+    if (!std::isfinite(b)) continue;
+    if (!s.x.empty()) {
+      s.x.push_back(k_last);
+      s.y.push_back(nan);
+    }
+    s.x.insert(s.x.end(), {k_first, k_last});
+    s.y.insert(s.y.end(), {b, b});
+  }
+  return s;
+}
+
+}  // namespace
+
 Figure trajectory_figure(const std::string& name, const std::string& title,
-                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part) {
+                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part,
+                         const Box* bounds) {
   const char prefix = part == TrajectoryPart::kStates ? 'x' : 'u';
   // Components present in any table, by index.
   std::vector<int> components;
@@ -147,6 +170,18 @@ Figure trajectory_figure(const std::string& name, const std::string& title,
         s.y.push_back(v);
       }
       p.series.push_back(std::move(s));
+    }
+    const int index = components[c] - 1;
+    if (bounds != nullptr && index < bounds->dim()) {
+      double k_first = std::numeric_limits<double>::infinity(), k_last = -k_first;
+      for (const auto& series : p.series) {
+        for (const double k : series.x) {
+          k_first = std::min(k_first, k);
+          k_last = std::max(k_last, k);
+        }
+      }
+      Series b = bound_series(*bounds, index, k_first, k_last);
+      if (!b.x.empty() && k_first <= k_last) p.series.push_back(std::move(b));
     }
     f.panels.push_back(std::move(p));
   }

@@ -104,6 +104,9 @@ std::string panel_settings(const Figure& figure, const Panel& p) {
   script += fmt::format("set ylabel {}\n", gp_string(p.ylabel));
   script += p.log_y ? "set logscale y\n" : "unset logscale y\n";
   // A little room above and below, so that lines along the extremes do not hide in the border.
+  // Axes end at the data (autoscale fix): gnuplot otherwise extends them to the next major tic, e.g.
+  // to -50 for data that starts at -21.
+  script += "set autoscale fix\n";
   script += p.x_categories.empty() ? "set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n"
                                    : "set offsets 0, 0, graph 0.05, graph 0.05\n";
   if (!p.key) {
@@ -115,7 +118,7 @@ std::string panel_settings(const Figure& figure, const Panel& p) {
   } else {
     script += "set key top right vertical box\n";
   }
-  if (p.x_categories.empty()) return script + "set xtics autofreq\nset autoscale x\n";
+  if (p.x_categories.empty()) return script + "set xtics autofreq\nset autoscale xfix\n";
   std::string tics;
   for (std::size_t i = 0; i < p.x_categories.size(); ++i) {
     if (i > 0) tics += ", ";

@@ -1,11 +1,13 @@
 // The certificates of a system's terminals and the quadratic parts of their costs.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <sstream>
 
 #include "io/table_columns.hpp"
 #include "report/report_sections.hpp"
@@ -74,6 +76,42 @@ std::vector<Quantity> quantities(const std::vector<CertificateRecord>& all,
   return out;
 }
 
+// In words, per certificate that does not hold: which checks failed and what they mean.
+std::string invalid_certificates_text(const std::vector<std::string>& terminals,
+                                      const std::vector<const CertificateRecord*>& shown) {
+  std::string out;
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    const CertificateRecord& r = *shown[k];
+    if (r.checks_passed || !r.error.empty()) continue;
+    std::vector<std::string> why;
+    if (r.failed_checks.find("horizon_bound_applies") != std::string::npos)
+      why.push_back("its horizon bound does not apply (see its horizon_source)");
+    if (r.failed_checks.find("vf_nonnegative_on_x") != std::string::npos) {
+      const auto vf_min = r.constant("x_box_vf_min");
+      const auto below = r.constant("x_box_below_stage_fraction");
+      why.push_back(
+          vf_min && std::isfinite(*vf_min)
+              ? fmt::format("V_f is negative on part of the state box X (min {}; below l(x, 0) on {:.1f} % "
+                            "of it), so an optimiser can drive x_N there",
+                            format_cell(*vf_min, NumberKind::kValue), 100.0 * below.value_or(0.0))
+              : std::string("V_f is not finite on part of the state box X"));
+    }
+    const std::size_t named = why.size();
+    std::string others;
+    std::stringstream list(r.failed_checks);
+    for (std::string name; std::getline(list, name, ';');) {
+      while (!name.empty() && name.front() == ' ') name.erase(0, 1);
+      if (name != "horizon_bound_applies" && name != "vf_nonnegative_on_x" && !name.empty())
+        others += (others.empty() ? "" : ", ") + markdown_code(name);
+    }
+    if (!others.empty()) why.push_back("its own checks " + others + " failed");
+    if (why.empty() && named == 0) why.push_back("a self-check failed");
+    out += fmt::format("* The certificate of {} does not hold: {}.\n", markdown_code(terminals[k]),
+                       fmt::format("{}", fmt::join(why, "; ")));
+  }
+  return out.empty() ? out : out + "\n";
+}
+
 }  // namespace
 
 std::string certificates_section(const ReportContext& c, const std::string& system,
@@ -117,7 +155,7 @@ std::string certificates_section(const ReportContext& c, const std::string& syst
          " significant digits; the `_s` rows are offline times in seconds. `checks_passed` is false when a "
          "self-check failed or the theoretical horizon bound does not apply (docs/theory.md §8.3).\n\n";
   if (!notes.empty()) out += "Notes:\n\n" + notes + "\n";
-  return out;
+  return out + invalid_certificates_text(terminals, shown);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/report/markdown.hpp"
+#include "tcbench/systems/catalog.hpp"
 
 namespace tcbench::detail {
 namespace fs = std::filesystem;
@@ -21,12 +22,27 @@ std::string state_and_input_plots(ReportContext& c, const std::vector<LabeledTra
                                   const std::string& prefix, const std::string& suffix,
                                   const std::string& system, const std::string& where) {
   std::string out;
+  // The boxes X and U of the system as the suite defines it, drawn into the panels.
+  std::optional<Problem> problem;
+  if (c.in.suite) {
+    for (const auto& sys : c.in.suite->systems) {
+      if (sys.label != system) continue;
+      try {
+        problem = make_problem(sys.name, sys.resolved_params);
+      } catch (const Error& e) {
+        c.note(fmt::format("{}: box bounds not drawn: {}", system, e.what()));
+      }
+    }
+  }
   for (const auto part : {TrajectoryPart::kStates, TrajectoryPart::kInputs}) {
     const std::string what = part == TrajectoryPart::kStates ? "states" : "inputs";
     const std::string name = prefix + what + suffix;
     const std::string title = fmt::format("{}: closed-loop {}, {}", system, what, where);
+    const Box* bounds = !problem                          ? nullptr
+                        : part == TrajectoryPart::kStates ? &problem->system->state_box()
+                                                          : &problem->system->input_box();
     try {
-      out += c.plot(trajectory_figure(name, title, trajectories, part), title);
+      out += c.plot(trajectory_figure(name, title, trajectories, part, bounds), title);
     } catch (const Error& e) {
       c.note(fmt::format("{} not plotted: {}", title, e.what()));
       out += c.failed_plot(plot_file_stem(name) + ".svg", title, e.what());

@@ -113,7 +113,8 @@ std::string strategies_table(const ReportContext& c, const std::string& system,
   const bool with_backend = shows_backend(groups);
   MarkdownTable table(strategy_columns(with_profile, with_backend, cmp));
   for (const auto& g : groups)
-    table.add_row(strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, with_backend, cmp));
+    table.add_row(
+        strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, with_backend, cmp));
   std::string out = "### Strategies\n\n" + table.render() + "\n";
   if (cmp && cmp->everything_converged) {
     out += fmt::format(

@@ -5,15 +5,16 @@ set encoding utf8
 set grid
 set title 'orbital: cost ratio against horizon (median over initial states)'
 set xlabel 'horizon N'
-set ylabel 'closed-loop cost / V_inf'
-unset logscale y
+set ylabel 'closed-loop cost / V_inf - 1'
+set logscale y
+set autoscale fix
 set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05
 set key top right vertical box
 set xtics autofreq
-set autoscale x
-plot 'cost-ratio_orbital.dat' index 0 using 1:2 with linespoints title 'none', \
+set autoscale xfix
+plot 'cost-ratio_orbital.dat' index 0 using 1:2 with linespoints title 'none *', \
      'cost-ratio_orbital.dat' index 1 using 1:2 with linespoints title 'lqr', \
-     'cost-ratio_orbital.dat' index 2 using 1:2 with linespoints title 'lqr-tail', \
+     'cost-ratio_orbital.dat' index 2 using 1:2 with linespoints title 'lqr-tail *', \
      'cost-ratio_orbital.dat' index 3 using 1:2 with linespoints title 'adp-pi', \
      'cost-ratio_orbital.dat' index 4 using 1:2 with linespoints title 'avi', \
      'cost-ratio_orbital.dat' index 5 using 1:2 with linespoints title 'avi-seed2', \

@@ -7,9 +7,10 @@ set title 'fig1a-reading-B'
 set xlabel 'c'
 set ylabel 'horizon_b'
 unset logscale y
+set autoscale fix
 set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05
 set key top right vertical box
 set xtics autofreq
-set autoscale x
+set autoscale xfix
 plot 'curve_fig1a-reading-B.dat' index 0 using 1:2 with linespoints title 'horizon_b'
 unset output

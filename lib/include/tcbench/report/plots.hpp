@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "tcbench/box.hpp"
 #include "tcbench/io/csv.hpp"
 
 namespace tcbench {
@@ -113,9 +114,12 @@ enum class TrajectoryPart { kStates, kInputs };
 /// One panel per state (x1, x2, ...) or per input (u1, ...) against k, one line per trajectory
 /// (inputs drawn as steps, zero-order hold: u(k) is held until k+1, also for the last input before
 /// the row of the final state, whose u fields are empty). Columns are recognised by name: `k`, then `x<i>` or
-/// `u<i>` ordered by i. Throws Error when a table lacks `k` or holds a non-number.
+/// `u<i>` ordered by i. With `bounds` (the system's X or U), each panel also draws its component's
+/// finite bounds as horizontal lines (the series `bounds`) over the plotted steps. Throws Error when a table
+/// lacks `k` or holds a non-number.
 Figure trajectory_figure(const std::string& name, const std::string& title,
-                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part);
+                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part,
+                         const Box* bounds = nullptr);
 
 /// A generic x–y plot of columns of one table (e.g. the seed's Fig. 1: N_vbar against c, one series
 /// per reading). Empty fields are gaps. Log y axis when wants_log_scale. Throws Error for a missing
