@@ -604,6 +604,31 @@ TEST(Report, TrajectorySelectionAndMissingFiles) {
   for (const auto& p : r.plots) EXPECT_EQ(p.file.find("states_"), std::string::npos);
 }
 
+TEST(Report, ACertificateThatDoesNotHoldIsSaidInWords) {
+  TempDir dir("invalid_certificate");
+  write_fixture(dir.path(), fixture_rows());
+  write_file(dir.path() / "certificates.csv",
+             "system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,x_box_vf_min,"
+             "x_box_below_stage_fraction\n"
+             "lin,zero,zero,,seed formula does not apply (c = 2.6),false,horizon_bound_applies; "
+             "vf_nonnegative_on_x,-980.5,0.4345\n"
+             "lin,lqr,lqr,4,ka finite tail,false,vf_nonnegative_on_x,0.25,0\n");
+  write_report(dir.path().string(), no_plots());
+  const std::string md = read_file(dir.path() / "report.md");
+  EXPECT_NE(md.find("* The certificate of `zero` does not hold: its horizon bound does not apply (see its "
+                    "horizon_source); V_f is negative on part of the state box X (min -980.5; below l(x, 0) "
+                    "on 43.5 % of it)"),
+            std::string::npos)
+      << md;
+  // A finite, non-negative minimum with the check failed: V_f was not finite somewhere.
+  EXPECT_NE(
+      md.find("* The certificate of `lqr` does not hold: V_f is not finite at some samples of the state "
+              "box X."),
+      std::string::npos)
+      << md;
+  EXPECT_NE(squash(md).find("| `failed_checks` | note "), std::string::npos) << md;
+}
+
 TEST(Report, OptionalFilesMayBeMissing) {
   TempDir dir("minimal");
   write_file(dir.path() / "results.csv", std::string(kResultsHeader) + fixture_rows()[0]);

@@ -90,11 +90,13 @@ std::string invalid_certificates_text(const std::vector<std::string>& terminals,
       const auto vf_min = r.constant("x_box_vf_min");
       const auto below = r.constant("x_box_below_stage_fraction");
       why.push_back(
-          vf_min && std::isfinite(*vf_min)
+          // The check fails on a negative value or on a non-finite one; a finite minimum >= 0 means
+          // the latter (e.g. a tail rollout that leaves the model's domain).
+          vf_min && std::isfinite(*vf_min) && *vf_min < 0.0
               ? fmt::format("V_f is negative on part of the state box X (min {}; below l(x, 0) on {:.1f} % "
                             "of it), so an optimiser can drive x_N there",
                             format_cell(*vf_min, NumberKind::kValue), 100.0 * below.value_or(0.0))
-              : std::string("V_f is not finite on part of the state box X"));
+              : std::string("V_f is not finite at some samples of the state box X"));
     }
     const std::size_t named = why.size();
     std::string others;
