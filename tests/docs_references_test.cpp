@@ -321,7 +321,7 @@ bool is_path_char(char c) {
 const std::vector<std::string_view> kOutsideNoteNames = {"theory.md", "architecture.md", "style.md",
                                                          "riccati-ip.md"};
 
-// Mentions of files that live outside the repository: the notes directory ("../shared",
+// Mentions of files that live outside the repository: the notes directory (the parent's "shared",
 // "shared/NAME.md", and a bare "style.md" when no file of the repository has that name; `repo_names`
 // are the file names the repository has) and absolute paths under /work/. Returns (offset, what) pairs.
 std::vector<std::pair<std::size_t, std::string>> outside_references(std::string_view text,
@@ -338,7 +338,9 @@ std::vector<std::pair<std::size_t, std::string>> outside_references(std::string_
   }
   for (std::size_t pos = 0; (pos = text.find("shared", pos)) != std::string_view::npos; pos += 6) {
     if (pos >= 3 && at(text, pos - 3, "../")) {
-      out.emplace_back(pos - 3, "../shared");
+      out.emplace_back(pos - 3,
+                       "../"
+                       "shared");  // split: this file must not mention it itself
       continue;
     }
     if (!at(text, pos + 6, "/")) continue;
@@ -601,13 +603,16 @@ TEST(ReferenceParser, FindsSectionSignsOutsideReferences) {
 
 TEST(OutsideReferences, FindsPrivatePathsOnly) {
   const std::string text =
-      "see ../shared/theory.md; `shared/architecture.md`, shared/style.md. and shared/riccati-ip.md\n"
+      "see ../"
+      "shared/theory.md; `shared/architecture.md`, shared/style.md. and shared/riccati-ip.md\n"
       "git clone /work/main /tmp/x\n";
   const std::set<std::string> repo_names = {"theory.md", "architecture.md"};
   std::vector<std::string> found;
   for (const auto& [offset, what] : outside_references(text, repo_names)) found.push_back(what);
-  EXPECT_THAT(found, testing::ElementsAre("../shared", "shared/architecture.md", "shared/style.md",
-                                          "shared/riccati-ip.md", "/work/main"));
+  EXPECT_THAT(found, testing::ElementsAre("../"
+                                          "shared",
+                                          "shared/architecture.md", "shared/style.md", "shared/riccati-ip.md",
+                                          "/work/main"));
   EXPECT_THAT(outside_references("tests/work/x, build_shared/a.md, shared memory, the shared/ folder, "
                                  "docs/theory.md, architecture.md",
                                  repo_names),

@@ -57,23 +57,25 @@ void read_off_grid(const std::map<int, bool>& converged, HorizonRecord& h) {
   }
 }
 
+// A row with its identifying columns set and every result column at its default.
+HorizonRecord identified_row(std::string system, std::string terminal, std::string strategy,
+                             std::string profile, std::size_t x0_index, std::string goal,
+                             std::string method) {
+  HorizonRecord h;
+  h.system = std::move(system);
+  h.terminal = std::move(terminal);
+  h.strategy = std::move(strategy);
+  h.solver_profile = std::move(profile);
+  h.x0_index = x0_index;
+  h.goal = std::move(goal);
+  h.method = std::move(method);
+  return h;
+}
+
 HorizonRecord search_row(const SearchRecord& rec) {
   const Scenario& b = *rec.task->base;
-  HorizonRecord h{b.system_label,
-                  b.terminal_label,
-                  b.terminal_name,
-                  b.solver_profile,
-                  b.x0_index,
-                  rec.task->goal.label(),
-                  "search",
-                  {},
-                  0,
-                  std::nullopt,
-                  "",
-                  "",
-                  std::nullopt,
-                  std::nullopt,
-                  kMissingNumber};
+  HorizonRecord h = identified_row(b.system_label, b.terminal_label, b.terminal_name, b.solver_profile,
+                                   b.x0_index, rec.task->goal.label(), "search");
   if (rec.reference_failed || !rec.result) {
     h.bound = rec.reference_failed ? "reference_failed" : "incomplete";
     h.monotonicity = to_string(Monotonicity::kNotChecked);
@@ -105,21 +107,8 @@ std::vector<HorizonRecord> grid_minimal_horizons(const std::vector<ResultRecord>
   }
   std::vector<HorizonRecord> out;
   for (const auto& [key, converged] : groups) {
-    HorizonRecord h{std::get<0>(key),
-                    std::get<1>(key),
-                    strategy[key],
-                    std::get<2>(key),
-                    std::get<3>(key),
-                    "converges",
-                    "grid",
-                    {},
-                    0,
-                    std::nullopt,
-                    "",
-                    "",
-                    std::nullopt,
-                    std::nullopt,
-                    kMissingNumber};
+    HorizonRecord h = identified_row(std::get<0>(key), std::get<1>(key), strategy[key], std::get<2>(key),
+                                     std::get<3>(key), "converges", "grid");
     read_off_grid(converged, h);
     set_theoretical(h, certificates);
     out.push_back(std::move(h));
