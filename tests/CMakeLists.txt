@@ -9,6 +9,9 @@ file(GLOB TCBENCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_t
 file(GLOB TCBENCH_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
 add_executable(example_tcbench ${TCBENCH_EXAMPLE_SOURCES})
 target_link_libraries(example_tcbench PRIVATE tcbench::cli tcbench_warnings)
+# A tcbench program with a terminal cost that crashes, for the crash-isolation tests.
+add_executable(faulty_tcbench support/faulty_tcbench.cpp)
+target_link_libraries(faulty_tcbench PRIVATE tcbench::cli tcbench_warnings)
 foreach(source ${TCBENCH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -21,7 +24,8 @@ foreach(source ${TCBENCH_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
   target_compile_definitions(${name} PRIVATE TCBENCH_BINARY="$<TARGET_FILE:tcbench>"
                                              TCBENCH_EXAMPLE_BINARY="$<TARGET_FILE:example_tcbench>"
+                                             TCBENCH_FAULTY_BINARY="$<TARGET_FILE:faulty_tcbench>"
                                              TCBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} tcbench example_tcbench)
+  add_dependencies(${name} tcbench example_tcbench faulty_tcbench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()

@@ -446,7 +446,7 @@ TEST(Report, TablesFailuresAndEnvironment) {
   EXPECT_EQ(r.report_path, (dir.path() / "report.md").string());
   EXPECT_EQ(r.scenarios, 8u);
   EXPECT_EQ(r.failures, 2u);
-  ASSERT_EQ(r.status_counts.size(), 8u);
+  ASSERT_EQ(r.status_counts.size(), 9u);
   EXPECT_EQ(r.status_counts[0], (std::pair<std::string, std::size_t>{"converged", 6}));
   EXPECT_EQ(r.status_counts[1], (std::pair<std::string, std::size_t>{"not_converged", 1}));
   EXPECT_EQ(r.status_counts[6], (std::pair<std::string, std::size_t>{"time_limit", 0}));

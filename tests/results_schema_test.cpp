@@ -162,7 +162,7 @@ TEST(ResultsSchema, BadFieldsNameFileLineAndColumn) {
             "r.csv:2: 'horizon' must be a non-negative integer, got '-5'");
   EXPECT_EQ(error_of(head + "a,s,t,5,0,done,1\n"),
             "r.csv:2: 'status' must be one of converged, not_converged, constraint_violated, solver_failed, "
-            "stopped, diverged, time_limit, error, got 'done'");
+            "stopped, diverged, time_limit, error, crashed, got 'done'");
   EXPECT_EQ(error_of("scenario_id,system,terminal,horizon,x0_index\n"), "r.csv:1: missing column 'status'");
   EXPECT_EQ(error_of(head + "a,s,t,5,0,converged,\n"), "no error");  // optional columns may be absent
 }

@@ -13,6 +13,7 @@
 #include "tcbench/cli/main.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/spelling.hpp"
+#include "tcbench/sweep/worker.hpp"
 #include "tcbench/version.hpp"
 
 namespace {
@@ -57,6 +58,9 @@ namespace tcbench {
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
+  // A worker process of a sweep (sweep/worker.hpp), started by `run` as this same executable: after
+  // the program's setup, so that it knows the program's systems and strategies.
+  if (argc == 2 && argv[1] == kSweepWorkerFlag) return run_sweep_worker();
   CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", "tcbench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tcbench " + std::string(kVersion));

@@ -17,6 +17,7 @@
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/sweeper.hpp"
+#include "tcbench/sweep/worker.hpp"
 
 namespace tcbench::cli {
 namespace {
@@ -169,6 +170,7 @@ int run_suite(const RunArgs& a) {
   o.source_dir = TCBENCH_SOURCE_DIR;
   o.build_type = TCBENCH_BUILD_TYPE;
   o.suite_text = read_file_text(a.suite).value_or(std::string());  // parsed above, so readable
+  o.worker_command = self_worker_command();
   // The copy stays verbatim (the report echoes it); what --backend changed is said in its first line.
   if (!a.backend.empty()) {
     o.suite_text =
@@ -198,6 +200,13 @@ int run_suite(const RunArgs& a) {
   }
 
   const ReportResult report = write_report(o.out_dir, ReportOptions{});
+  if (!s.stopped_because.empty()) {
+    fmt::print(stderr,
+               "tcbench: stopped: {}; {} finished scenarios are saved in {}/results.csv\n"
+               "resume with: {}\n",
+               s.stopped_because, s.run, o.out_dir, resume_hint);
+    return kExitFailure;
+  }
   if (s.interrupted) {
     fmt::print(stderr,
                "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"
@@ -206,9 +215,10 @@ int run_suite(const RunArgs& a) {
     return 130;
   }
   if (!a.quiet) {
-    fmt::print(stderr,
-               "{} scenarios run ({} skipped), {} converged, {} errors, {:.1f} s on {} threads ({})\n", s.run,
-               s.skipped, s.converged, s.errors, s.wall_s, s.threads, s.timing_mode);
+    fmt::print(stderr, "{} scenarios run ({} skipped), {} converged, {} errors{}, {:.1f} s on {} {} ({})\n",
+               s.run, s.skipped, s.converged, s.errors,
+               s.crashed > 0 ? fmt::format(", {} crashed", s.crashed) : "", s.wall_s, s.threads,
+               s.worker_processes > 0 ? "worker processes" : "threads", s.timing_mode);
     fmt::print(stderr, "report: {}\n", report.report_path);
   }
   return kExitOk;
@@ -221,7 +231,9 @@ Runner add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Run a suite of scenarios and write CSV and Markdown reports");
   cmd->add_option("suite", a->suite, "Suite file (TOML, see docs/suite-format.md)")->required();
   cmd->add_option("--out", a->out, "Output directory (default reports/<suite name>/)");
-  cmd->add_option("--jobs,-j", a->jobs, "Worker threads (default: all cores)");
+  cmd->add_option(
+      "--jobs,-j", a->jobs,
+      "Scenarios solved at once (default: all cores); Ipopt's in worker processes, others in threads");
   cmd->add_option("--shard", a->shard, "Run only the deterministic slice K/N");
   cmd->add_flag("--resume", a->resume, "Skip scenarios already in DIR/results.csv");
   cmd->add_flag("--timing", a->timing, "Timing mode: one solver thread, repeated runs");

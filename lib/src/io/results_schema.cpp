@@ -96,6 +96,7 @@ static_assert(static_cast<int>(ScenarioStatus::kError) == static_cast<int>(Close
 
 std::string_view to_string(ScenarioStatus status) {
   if (status == ScenarioStatus::kError) return "error";
+  if (status == ScenarioStatus::kCrashed) return "crashed";
   return to_string(static_cast<ClosedLoopStatus>(status));
 }
 

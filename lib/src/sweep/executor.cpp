@@ -3,12 +3,8 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include "sweep/scenario_row.hpp"
 #include "tcbench/error.hpp"
-#include "tcbench/io/file_text.hpp"
-#include "tcbench/io/trajectory_csv.hpp"
-#include "tcbench/ocp/ocp_solver.hpp"
-#include "tcbench/stopwatch.hpp"
-#include "tcbench/sweep/scenario_runner.hpp"
 
 namespace tcbench::detail {
 namespace {
@@ -18,23 +14,10 @@ std::string reference_key(const Scenario& s) {
   return fmt::format("{}|{}|{}|{}", s.system_index, s.x0_index, s.reference.horizon, s.solver_profile);
 }
 
-ResultRecord error_record(const Scenario& s, std::string message, double wall_s) {
-  ResultRecord r = scenario_record(s);
-  r.message = std::move(message);
-  r.scenario_wall_s = wall_s;
-  return r;
-}
-
 }  // namespace
 
-OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) {
-  auto& slot = solvers_.local()[s.solver_profile];
-  if (!slot) slot = make_ocp_solver(s.solver);
-  return *slot;
-}
-
 References::References(const std::vector<const Scenario*>& needing, const SweepContext& c,
-                       tbb::task_arena& arena, ThreadSolvers& solvers) {
+                       tbb::task_arena& arena, SolveDispatch& solves) {
   std::vector<const Scenario*> jobs;
   for (const Scenario* s : needing) {
     if (index_.emplace(reference_key(*s), jobs.size()).second) jobs.push_back(s);
@@ -44,8 +27,7 @@ References::References(const std::vector<const Scenario*>& needing, const SweepC
     tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
       if (c.stopping()) return;
       const Scenario& s = *jobs[i];
-      refs_[i] =
-          infinite_horizon_cost(c.problems[s.system_index], solvers.for_scenario(s), s.x0, s.reference);
+      refs_[i] = solves.reference(s);
     });
   });
 }
@@ -75,30 +57,21 @@ KnownOutcomes OutcomeStore::snapshot() const {
   return known_;
 }
 
-// One scenario, start to row; an exception becomes an error row (a task boundary), the sweep goes on.
+// One scenario, start to row (sweep/scenario_row.hpp), where its back end solves (SolveDispatch).
 ResultRecord Executor::row(const Scenario& s) {
   const Training& t = trainings_.of(s);
   if (!t.trained) return error_record(s, "training failed: " + t.error, 0.0);
-  const Stopwatch watch;
-  try {
-    const Problem& p = c_.problems[s.system_index];
-    const ScenarioRunOptions run{c_.options.timing ? std::max(1, c_.options.timing_repeats) : 1};
-    ScenarioOutcome out = run_scenario(s, p, *t.trained->cost, solvers_.for_scenario(s), refs_.of(s), run);
-    const ReportSpec& report = c_.spec.report;
-    if (c_.options.write_trajectories &&
-        (report.all_trajectory_files ||
-         report.shows(s.system_label, s.terminal_label, s.horizon, s.x0_index))) {
-      write_file_text(c_.dir / "trajectories" / (s.id + ".csv"),
-                      trajectory_csv(out.loop, TrajectoryColumns::kStatesAndInputs));
-    }
-    return std::move(out.record);
-  } catch (const std::exception& e) {
-    return error_record(s, e.what(), watch.wall_s());
-  }
+  const ReportSpec& report = c_.spec.report;
+  const bool keeps_trajectory =
+      c_.options.write_trajectories &&
+      (report.all_trajectory_files || report.shows(s.system_label, s.terminal_label, s.horizon, s.x0_index));
+  return solves_.row(s, *t.trained, refs_.of(s),
+                     keeps_trajectory ? c_.dir / "trajectories" / (s.id + ".csv") : std::filesystem::path());
 }
 
 void Executor::record(const Scenario& s, const ResultRecord& r) {
   if (r.status == ScenarioStatus::kError) ++counts_.errors;
+  if (r.status == ScenarioStatus::kCrashed) ++counts_.crashed;
   if (r.converged) ++counts_.converged;
   c_.results->append(result_fields(r, c_.max_nx));
   store_.store(s.id, outcome_of(r));

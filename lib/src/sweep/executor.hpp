@@ -1,8 +1,7 @@
 #pragma once
-// How a sweep runs scenarios: per-thread solvers, the reference costs, and the executor that runs a
+// How a sweep runs scenarios: the reference costs, and the executor that runs a
 // scenario once, appends its row and remembers its outcome for the searches. Private.
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "sweep/results_file.hpp"
+#include "sweep/solve_dispatch.hpp"
 #include "sweep/training.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/reference.hpp"
@@ -34,25 +34,26 @@ struct SweepContext {
   int max_nx = 0;
   std::vector<Problem> problems;  // one immutable Problem per system, shared by every thread
   std::unique_ptr<ResultsFile> results;
+  std::atomic<bool> aborted{false};  // the sweep cannot go on (abort_reason says why)
+  std::string abort_reason;
+  std::mutex abort_mutex;
 
-  [[nodiscard]] bool stopping() const { return options.stop != nullptr && options.stop->load(); }
-};
-
-// One solver per thread and solver profile, of the profile's back end: solvers own mutable workspace
-// and are never shared between threads (the Ipopt back end's MUMPS calls take their own lock).
-class ThreadSolvers {
- public:
-  OcpSolver& for_scenario(const Scenario& s);
-
- private:
-  tbb::enumerable_thread_specific<std::map<std::string, std::unique_ptr<OcpSolver>>> solvers_;
+  [[nodiscard]] bool stopping() const {
+    return aborted.load() || (options.stop != nullptr && options.stop->load());
+  }
+  // Stops the sweep like a stop request (running scenarios finish), for `reason`; the first one counts.
+  void abort(const std::string& reason) {
+    const std::lock_guard lock(abort_mutex);
+    if (aborted.exchange(true)) return;
+    abort_reason = reason;
+  }
 };
 
 // Reference costs V_inf, one solve per (system, x0, reference horizon, solver profile), in parallel.
 class References {
  public:
   References(const std::vector<const Scenario*>& needing, const SweepContext& c, tbb::task_arena& arena,
-             ThreadSolvers& solvers);
+             SolveDispatch& solves);
   [[nodiscard]] const ReferenceResult& of(const Scenario& s) const;
 
  private:
@@ -61,7 +62,7 @@ class References {
 };
 
 struct LoopCounts {
-  std::atomic<std::size_t> finished{0}, converged{0}, errors{0};
+  std::atomic<std::size_t> finished{0}, converged{0}, errors{0}, crashed{0};
   std::atomic<bool> interrupted{false};
 };
 
@@ -87,12 +88,12 @@ class OutcomeStore {
 // Runs scenarios: the closed loop, its results.csv row, its trajectory file, its outcome.
 class Executor {
  public:
-  Executor(SweepContext& c, const Trainings& trainings, const References& refs, ThreadSolvers& solvers,
+  Executor(SweepContext& c, const Trainings& trainings, const References& refs, SolveDispatch& solves,
            OutcomeStore& store, const std::set<std::string>& grid_ids, LoopCounts& counts)
       : c_(c),
         trainings_(trainings),
         refs_(refs),
-        solvers_(solvers),
+        solves_(solves),
         store_(store),
         grid_ids_(grid_ids),
         counts_(counts) {}
@@ -109,7 +110,7 @@ class Executor {
   SweepContext& c_;
   const Trainings& trainings_;
   const References& refs_;
-  ThreadSolvers& solvers_;
+  SolveDispatch& solves_;
   OutcomeStore& store_;
   const std::set<std::string>& grid_ids_;
   LoopCounts& counts_;

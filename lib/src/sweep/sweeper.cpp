@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -49,21 +50,34 @@ std::unique_ptr<detail::ResultsFile> open_results(const fs::path& dir, const std
   }
 }
 
+// Most expensive first (steps x N: the solves and their size), so that the last scenarios to finish
+// are short ones and no core idles at the end behind one long loop; each thread takes the next.
+std::vector<const Scenario*> longest_first(std::vector<const Scenario*> todo) {
+  std::stable_sort(todo.begin(), todo.end(), [](const Scenario* a, const Scenario* b) {
+    return static_cast<long long>(a->closed_loop.steps) * a->horizon >
+           static_cast<long long>(b->closed_loop.steps) * b->horizon;
+  });
+  return todo;
+}
+
 void run_grid(const std::vector<const Scenario*>& todo, const SweepContext& c, Executor& ex,
               tbb::task_arena& arena, detail::LoopCounts& counts) {
+  const std::vector<const Scenario*> order = longest_first(todo);
+  std::atomic<std::size_t> next{0};
   arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, todo.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            if (c.stopping()) {
-              counts.interrupted = true;
-              return;
-            }
-            ex.run(*todo[i]);
+    tbb::task_group group;
+    for (int t = 0; t < arena.max_concurrency(); ++t) {
+      group.run([&] {
+        for (std::size_t i = next++; i < order.size(); i = next++) {
+          if (c.stopping()) {
+            counts.interrupted = true;
+            return;
           }
-        },
-        tbb::simple_partitioner());
+          ex.run(*order[i]);
+        }
+      });
+    }
+    group.wait();
   });
 }
 
@@ -182,7 +196,8 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
                        SweepObserver* observer) {
   const Stopwatch watch;
   SweepSummary summary;
-  SweepContext c{spec, options, observer, fs::path(options.out_dir), max_state_dim(spec), {}, nullptr};
+  SweepContext c{spec, options, observer, fs::path(options.out_dir), max_state_dim(spec), {}, nullptr,
+                 {},   {},      {}};
   const std::string results_path = (c.dir / "results.csv").string();
   if (!options.resume && fs::exists(results_path) && fs::file_size(results_path) > 0) {
     throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
@@ -218,10 +233,12 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
   if (observer) observer->on_start(todo.size(), summary.skipped, my_searches.size());
   tbb::task_arena arena(summary.threads);
-  detail::ThreadSolvers solvers;
-  const detail::References refs(needing_references(todo, my_searches), c, arena, solvers);
+  // Timing mode measures solves one at a time in this process; otherwise Ipopt solves in workers.
+  detail::SolveDispatch solves(c, !options.timing);
+  if (solves.has_workers()) summary.worker_processes = summary.threads;
+  const detail::References refs(needing_references(todo, my_searches), c, arena, solves);
   detail::LoopCounts counts;
-  Executor ex(c, trainings, refs, solvers, store, order.grid_ids(), counts);
+  Executor ex(c, trainings, refs, solves, store, order.grid_ids(), counts);
   run_grid(todo, c, ex, arena, counts);
   if (!c.stopping()) {
     run_searches(my_searches, c, ex, store, arena, counts);
@@ -231,6 +248,8 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   summary.run = counts.finished.load();
   summary.converged = counts.converged.load();
   summary.errors = counts.errors.load();
+  summary.crashed = counts.crashed.load();
+  summary.stopped_because = c.abort_reason;
   summary.search_groups = my_searches.size();
   summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo.size());
 

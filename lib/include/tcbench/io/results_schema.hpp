@@ -31,7 +31,7 @@ namespace tcbench {
 
 /// The `status` of a results.csv row: the closed loop's outcome (the ClosedLoopStatus of the same
 /// value, by its name), or `error` when the scenario raised before or while it ran (the row's
-/// `message` says what).
+/// `message` says what), or `crashed` when the worker process that ran it died or hung.
 enum class ScenarioStatus {
   kConverged,
   kNotConverged,
@@ -41,13 +41,14 @@ enum class ScenarioStatus {
   kDiverged,
   kTimeLimit,
   kError,
+  kCrashed,  ///< the worker process solving it died or hung (the message says how); not a closed-loop status
 };
 
 /// Every status, in the order reports list them.
 inline constexpr std::array kScenarioStatuses = {
     ScenarioStatus::kConverged,    ScenarioStatus::kNotConverged, ScenarioStatus::kConstraintViolated,
     ScenarioStatus::kSolverFailed, ScenarioStatus::kStopped,      ScenarioStatus::kDiverged,
-    ScenarioStatus::kTimeLimit,    ScenarioStatus::kError,
+    ScenarioStatus::kTimeLimit,    ScenarioStatus::kError,        ScenarioStatus::kCrashed,
 };
 
 /// The closed-loop statuses by their own names (closed_loop.hpp), and "error".

@@ -23,7 +23,7 @@ namespace tcbench {
 
 struct SweepOptions {
   std::string out_dir;
-  int jobs = 0;  ///< worker threads; 0 = all hardware threads
+  int jobs = 0;  ///< scenarios solved at once (threads, or worker processes); 0 = all hardware threads
   /// Deterministic slice K/N (0-based index here): scenarios with fnv1a64(id) % count == index.
   int shard_index = 0;
   int shard_count = 1;
@@ -40,6 +40,15 @@ struct SweepOptions {
   std::string build_type;
   /// Text of the suite file, copied to DIR/suite.toml.
   std::string suite_text;
+  /// How to start a worker process (sweep/worker.hpp: self_worker_command() for a program whose main
+  /// answers kSweepWorkerFlag). Given, the scenarios of the Ipopt back end (whose MUMPS is not
+  /// thread-safe) are solved in `jobs` worker processes, one scenario at a time each (except in timing
+  /// mode, which solves in this process); empty, every solve runs in this process's threads (Ipopt's
+  /// behind one lock).
+  std::vector<std::string> worker_command;
+  /// A worker that dies or hangs turns its scenario into a `crashed` row; this many in a row stop
+  /// the sweep (SweepSummary::stopped_because).
+  int max_consecutive_crashes = 3;
 };
 
 /// Progress events, called from worker threads (implementations must be thread-safe).
@@ -62,12 +71,17 @@ struct SweepSummary {
   std::size_t run = 0;            ///< run now (grid and search closed loops)
   std::size_t converged = 0;      ///< among those run now
   std::size_t errors = 0;         ///< rows with status "error" among those run now
+  std::size_t crashed = 0;        ///< rows with status "crashed" (a worker process died) among those
   std::size_t search_groups = 0;  ///< minimal-horizon search groups of this shard
   /// 1 when --resume found a last row cut off by a crash (no final line feed) and dropped it.
   std::size_t dropped_partial_rows = 0;
   bool interrupted = false;
+  /// Why the sweep stopped on its own before it was done (too many crashed workers); empty otherwise.
+  /// Every row finished until then is in results.csv, and --resume goes on from there.
+  std::string stopped_because;
   double wall_s = 0.0;
   int threads = 1;
+  int worker_processes = 0;  ///< at most this many worker processes solved Ipopt scenarios (0: none)
   std::string timing_mode;  ///< "parallel-throughput" or "serial-timing"
 };
 

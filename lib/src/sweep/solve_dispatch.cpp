@@ -1,0 +1,135 @@
+#include "sweep/solve_dispatch.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sweep/executor.hpp"
+#include "sweep/scenario_row.hpp"
+#include "sweep/worker_protocol.hpp"
+#include "tcbench/io/csv.hpp"
+#include "tcbench/stopwatch.hpp"
+
+namespace tcbench::detail {
+namespace {
+
+using nlohmann::json;
+
+// A row as a worker sent it (results.csv fields), read back through the table's own reader: what the
+// sweep records is then what a resumed run would read from results.csv.
+ResultRecord parse_row(const json& fields, int max_nx) {
+  const std::string text =
+      csv_line(results_header(max_nx)) + csv_line(fields.get<std::vector<std::string>>());
+  std::vector<ResultRecord> rows = read_result_records(read_csv_string(text, "worker answer"));
+  if (rows.size() != 1) throw Error("worker answer: not one results row");
+  return std::move(rows.front());
+}
+
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+}  // namespace
+
+OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) {
+  auto& slot = solvers_.local()[s.solver_profile];
+  if (!slot) slot = make_ocp_solver(s.solver);
+  return *slot;
+}
+
+SolveDispatch::SolveDispatch(SweepContext& c, bool use_workers) : c_(c) {
+  if (use_workers) command_ = c.options.worker_command;
+}
+
+bool SolveDispatch::in_worker(const Scenario& s) const {
+  return has_workers() && s.solver.backend == OcpBackend::kIpopt;
+}
+
+std::optional<json> SolveDispatch::call(const Scenario& s, json job, double timeout_s, std::string& failure,
+                                        const TrainedTerminal* trained) {
+  std::unique_ptr<WorkerProcess> w;
+  {
+    const std::lock_guard lock(idle_mutex_);
+    if (!idle_.empty()) {
+      w = std::move(idle_.back());
+      idle_.pop_back();
+    }
+  }
+  try {
+    if (!w) w = std::make_unique<WorkerProcess>(command_);
+  } catch (const Error& e) {
+    failure = e.what();
+    count_crash(s, failure);
+    return std::nullopt;
+  }
+  const bool sends_terminal = trained != nullptr && !w->trainings.contains(s.training_id);
+  if (sends_terminal) job["terminal"] = terminal_json(s, *trained);
+  std::optional<std::string> answer = w->call(dump(job), timeout_s);
+  if (!answer) {
+    failure = w->failure();
+    count_crash(s, failure);
+    return std::nullopt;  // `w` is reaped and dropped; the next job starts a new worker
+  }
+  crashes_in_row_ = 0;
+  if (sends_terminal) w->trainings.insert(s.training_id);
+  {
+    const std::lock_guard lock(idle_mutex_);
+    idle_.push_back(std::move(w));
+  }
+  return json::parse(*answer);
+}
+
+void SolveDispatch::count_crash(const Scenario& s, const std::string& failure) {
+  const int in_row = ++crashes_in_row_;
+  if (in_row >= c_.options.max_consecutive_crashes) {
+    c_.abort(fmt::format(
+        "{} worker processes crashed in a row, the last on scenario {} ({}, {}, N = {}, x0 #{}): {}", in_row,
+        s.id, s.system_label, s.terminal_label, s.horizon, s.x0_index, failure));
+  }
+}
+
+ReferenceResult SolveDispatch::reference(const Scenario& s) {
+  if (!in_worker(s)) {
+    return infinite_horizon_cost(c_.problems[s.system_index], solvers_.for_scenario(s), s.x0, s.reference);
+  }
+  std::string failure;
+  const auto answer = call(s, {{"job", kReferenceJob}, {"scenario", scenario_json(s)}},
+                           std::numeric_limits<double>::infinity(), failure, nullptr);
+  // A reference that could not be computed is one no cost ratio can use (the rows say v_inf_status).
+  if (!answer || !answer->contains("reference"))
+    return ReferenceResult{0.0, SolveStatus::kInternalError, 0, 0.0, 0.0};
+  return reference_from_json(answer->at("reference"));
+}
+
+ResultRecord SolveDispatch::row(const Scenario& s, const TrainedTerminal& trained,
+                                const ReferenceResult& reference,
+                                const std::filesystem::path& trajectory_file) {
+  const int repeats = c_.options.timing ? std::max(1, c_.options.timing_repeats) : 1;
+  if (!in_worker(s)) {
+    return scenario_row(s, c_.problems[s.system_index], *trained.cost, solvers_.for_scenario(s), reference,
+                        repeats, trajectory_file);
+  }
+  const Stopwatch watch;
+  const json job = {{"job", kScenarioJob},
+                    {"scenario", scenario_json(s)},
+                    {"reference", reference_json(reference)},
+                    {"repeats", repeats},
+                    {"trajectory", trajectory_file.string()},
+                    {"max_nx", c_.max_nx}};
+  // A loop checks its time limit before each step, so it may overrun by a step: the worker gets half
+  // the limit again and 5 s more before it counts as hung.
+  const double limit = s.closed_loop.time_limit_s;
+  const double timeout = std::isfinite(limit) ? repeats * limit * 1.5 + 5.0 : limit;
+  std::string failure;
+  const auto answer = call(s, job, timeout, failure, &trained);
+  if (!answer) {
+    ResultRecord r = error_record(s, failure + " while it ran this scenario", watch.wall_s());
+    r.status = ScenarioStatus::kCrashed;
+    return r;
+  }
+  if (const auto it = answer->find("error"); it != answer->end()) {
+    return error_record(s, it->get<std::string>(), watch.wall_s());
+  }
+  return parse_row(answer->at("row"), c_.max_nx);
+}
+
+}  // namespace tcbench::detail

@@ -1,0 +1,72 @@
+#pragma once
+// Where the solves of a sweep run. A back end that is thread-safe (riccati) solves on the calling
+// thread, with that thread's own solver. The Ipopt back end's MUMPS is not thread-safe, so with
+// more than one job and a worker command each job goes to a worker process of its own
+// (sweep/worker_process.hpp), one scenario at a time; the calling thread waits for the answer. A
+// worker that dies or runs past its deadline turns its scenario into a `crashed` row and is
+// replaced; after max_consecutive_crashes in a row the sweep stops (SweepContext::abort). Private.
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <atomic>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep/worker_process.hpp"
+#include "tcbench/io/results_schema.hpp"
+#include "tcbench/ocp/ocp_solver.hpp"
+#include "tcbench/reference.hpp"
+#include "tcbench/suite/scenario.hpp"
+#include "tcbench/terminal/strategy.hpp"
+
+namespace tcbench::detail {
+
+struct SweepContext;
+
+// One solver per thread and solver profile, of the profile's back end: solvers own mutable workspace
+// and are never shared between threads (the Ipopt back end's MUMPS calls take their own lock).
+class ThreadSolvers {
+ public:
+  OcpSolver& for_scenario(const Scenario& s);
+
+ private:
+  tbb::enumerable_thread_specific<std::map<std::string, std::unique_ptr<OcpSolver>>> solvers_;
+};
+
+class SolveDispatch {
+ public:
+  /// Worker processes when `use_workers` and the context's options give a worker command.
+  SolveDispatch(SweepContext& c, bool use_workers);
+
+  /// V_inf of the scenario's initial state.
+  ReferenceResult reference(const Scenario& s);
+  /// The scenario's row (its trajectory written to `trajectory_file` unless empty).
+  ResultRecord row(const Scenario& s, const TrainedTerminal& trained, const ReferenceResult& reference,
+                   const std::filesystem::path& trajectory_file);
+  /// Whether worker processes are in use at all.
+  [[nodiscard]] bool has_workers() const { return !command_.empty(); }
+
+ private:
+  [[nodiscard]] bool in_worker(const Scenario& s) const;
+  // The answer to `job` from an idle worker (a new one if none is idle); nothing when the worker
+  // crashed, with `failure` saying how.
+  // `trained`, when given, is sent along to a worker that does not hold it yet.
+  std::optional<nlohmann::json> call(const Scenario& s, nlohmann::json job, double timeout_s,
+                                     std::string& failure, const TrainedTerminal* trained);
+  void count_crash(const Scenario& s, const std::string& failure);
+
+  SweepContext& c_;
+  std::vector<std::string> command_;
+  ThreadSolvers solvers_;
+  std::mutex idle_mutex_;
+  std::vector<std::unique_ptr<WorkerProcess>> idle_;
+  std::atomic<int> crashes_in_row_{0};
+};
+
+}  // namespace tcbench::detail

@@ -1,0 +1,175 @@
+#include "sweep/worker_protocol.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "tcbench/terminal/cost_codec.hpp"
+#include "tcbench/terminal/strategy.hpp"
+
+namespace tcbench::detail {
+namespace {
+
+using nlohmann::json;
+
+// JSON has no infinity or NaN (nlohmann writes null): those go as strings, every finite double as
+// a number, which nlohmann writes so that it reads back to the same double.
+json number(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return "nan";
+  return v > 0 ? "inf" : "-inf";
+}
+
+double number_from(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  const std::string text = j.get<std::string>();
+  if (text == "inf") return std::numeric_limits<double>::infinity();
+  if (text == "-inf") return -std::numeric_limits<double>::infinity();
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+json numbers(const Vector& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(number(v[i]));
+  return out;
+}
+
+Vector numbers_from(const json& j) {
+  Vector v(static_cast<Eigen::Index>(j.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = number_from(j[static_cast<std::size_t>(i)]);
+  return v;
+}
+
+json parameters(const std::map<std::string, double>& p) {
+  json out = json::object();
+  for (const auto& [name, value] : p) out[name] = number(value);
+  return out;
+}
+
+std::map<std::string, double> parameters_from(const json& j) {
+  std::map<std::string, double> out;
+  for (const auto& [name, value] : j.items()) out[name] = number_from(value);
+  return out;
+}
+
+template <class Enum>
+int code(Enum e) {
+  return static_cast<int>(e);
+}
+
+json solver_json(const SolverSettings& s) {
+  return {{"backend", code(s.backend)},
+          {"tol", number(s.tol)},
+          {"acceptable_tol", number(s.acceptable_tol)},
+          {"max_iter", s.max_iter},
+          {"max_cpu_time", number(s.max_cpu_time)},
+          {"mu_strategy", s.mu_strategy},
+          {"print_level", s.print_level},
+          {"warm_start_mu_init", number(s.warm_start_mu_init)},
+          {"warm_start_bound_push", number(s.warm_start_bound_push)},
+          {"reuse_structure", s.reuse_structure},
+          {"min_refinement_steps", s.min_refinement_steps},
+          {"mumps_scaling", s.mumps_scaling},
+          {"ipopt_options", s.ipopt_options}};
+}
+
+SolverSettings solver_from_json(const json& j) {
+  SolverSettings s;
+  s.backend = static_cast<OcpBackend>(j.at("backend").get<int>());
+  s.tol = number_from(j.at("tol"));
+  s.acceptable_tol = number_from(j.at("acceptable_tol"));
+  s.max_iter = j.at("max_iter").get<int>();
+  s.max_cpu_time = number_from(j.at("max_cpu_time"));
+  s.mu_strategy = j.at("mu_strategy").get<std::string>();
+  s.print_level = j.at("print_level").get<int>();
+  s.warm_start_mu_init = number_from(j.at("warm_start_mu_init"));
+  s.warm_start_bound_push = number_from(j.at("warm_start_bound_push"));
+  s.reuse_structure = j.at("reuse_structure").get<bool>();
+  s.min_refinement_steps = j.at("min_refinement_steps").get<int>();
+  s.mumps_scaling = j.at("mumps_scaling").get<bool>();
+  s.ipopt_options = j.at("ipopt_options").get<std::map<std::string, std::string>>();
+  return s;
+}
+
+}  // namespace
+
+json scenario_json(const Scenario& s) {
+  const ClosedLoopSettings& loop = s.closed_loop;
+  return {{"id", s.id},
+          {"training_id", s.training_id},
+          {"system_index", s.system_index},
+          {"system_label", s.system_label},
+          {"system_name", s.system_name},
+          {"system_params", parameters(s.system_params)},
+          {"terminal_index", s.terminal_index},
+          {"terminal_label", s.terminal_label},
+          {"terminal_name", s.terminal_name},
+          {"terminal_options", s.terminal_options},
+          {"horizon", s.horizon},
+          {"solver_profile", s.solver_profile},
+          {"solver", solver_json(s.solver)},
+          {"x0_index", s.x0_index},
+          {"x0", numbers(s.x0)},
+          {"closed_loop",
+           {{"steps", loop.steps},
+            {"convergence_tol", number(loop.convergence_tol)},
+            {"warm_start", loop.warm_start},
+            {"on_failure", code(loop.on_failure)},
+            {"time_limit_s", number(loop.time_limit_s)}}},
+          {"reference_horizon", s.reference.horizon},
+          {"from_search", s.from_search}};
+}
+
+Scenario scenario_from_json(const json& j) {
+  Scenario s;
+  s.id = j.at("id").get<std::string>();
+  s.training_id = j.at("training_id").get<std::string>();
+  s.system_index = j.at("system_index").get<std::size_t>();
+  s.system_label = j.at("system_label").get<std::string>();
+  s.system_name = j.at("system_name").get<std::string>();
+  s.system_params = parameters_from(j.at("system_params"));
+  s.terminal_index = j.at("terminal_index").get<std::size_t>();
+  s.terminal_label = j.at("terminal_label").get<std::string>();
+  s.terminal_name = j.at("terminal_name").get<std::string>();
+  s.terminal_options = j.at("terminal_options").get<StrategyOptions>();
+  s.horizon = j.at("horizon").get<int>();
+  s.solver_profile = j.at("solver_profile").get<std::string>();
+  s.solver = solver_from_json(j.at("solver"));
+  s.x0_index = j.at("x0_index").get<std::size_t>();
+  s.x0 = numbers_from(j.at("x0"));
+  const json& loop = j.at("closed_loop");
+  s.closed_loop.steps = loop.at("steps").get<int>();
+  s.closed_loop.convergence_tol = number_from(loop.at("convergence_tol"));
+  s.closed_loop.warm_start = loop.at("warm_start").get<bool>();
+  s.closed_loop.on_failure = static_cast<FailurePolicy>(loop.at("on_failure").get<int>());
+  s.closed_loop.time_limit_s = number_from(loop.at("time_limit_s"));
+  s.reference.horizon = j.at("reference_horizon").get<int>();
+  s.from_search = j.at("from_search").get<bool>();
+  return s;
+}
+
+json reference_json(const ReferenceResult& r) {
+  return {{"v_inf", number(r.v_inf)},
+          {"status", code(r.status)},
+          {"iterations", r.iterations},
+          {"wall_time_s", number(r.wall_time_s)},
+          {"terminal_state_norm", number(r.terminal_state_norm)}};
+}
+
+ReferenceResult reference_from_json(const json& j) {
+  ReferenceResult r;
+  r.v_inf = number_from(j.at("v_inf"));
+  r.status = static_cast<SolveStatus>(j.at("status").get<int>());
+  r.iterations = j.at("iterations").get<int>();
+  r.wall_time_s = number_from(j.at("wall_time_s"));
+  r.terminal_state_norm = number_from(j.at("terminal_state_norm"));
+  return r;
+}
+
+json terminal_json(const Scenario& s, const TrainedTerminal& trained) {
+  const TerminalCostCodec codec = cost_codec(trained.strategy);
+  if (codec) return {{"strategy", trained.strategy}, {"cost", codec.save(*trained.cost)}};
+  // Without a codec the worker trains it itself, with what the parent trained it with.
+  return {{"strategy", s.terminal_name}, {"options", s.terminal_options}};
+}
+
+}  // namespace tcbench::detail
