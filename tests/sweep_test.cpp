@@ -4,6 +4,7 @@
 // searches on top of the grid.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -43,6 +44,40 @@ min_horizon = { n_min = 1, n_max = 16, verify = 2 }
 notes = "sweep-notes.md"
 )";
 
+// The same tests on a smaller workload for the sanitizer builds (.ci/sanitizers sets
+// TCBENCH_SWEEP_TEST_SUITE=small), which run 10-50 times slower: fewer steps, horizons and a shorter
+// search, still a grid, searches that stop at n_max and one that bisects and verifies.
+const char* kSmallSuite = R"(
+[suite]
+name = "sweep-test"
+steps = 60
+convergence_tol = 0.05
+
+[[system]]
+name = "orbital"
+initial_states = [[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]
+
+[[terminal]]
+name = "none"
+
+[[terminal]]
+name = "lqr"
+
+[horizons]
+list = [5, 10]
+
+[studies]
+min_horizon = { n_min = 1, n_max = 12, verify = 1 }
+
+[report]
+notes = "sweep-notes.md"
+)";
+
+bool small_suite() {
+  const char* v = std::getenv("TCBENCH_SWEEP_TEST_SUITE");
+  return v != nullptr && std::string(v) == "small";
+}
+
 // The notes travel with the output: the report of a merged directory has them too.
 const char* kNotes = "## Notes of the sweep test\n\nA line only the notes file has.\n";
 
@@ -53,7 +88,7 @@ class SweepTest : public ::testing::Test {
     fs::remove_all(root_);
     fs::create_directories(root_);
     suite_ = (root_ / "suite.toml").string();
-    std::ofstream(suite_) << kSuite;
+    std::ofstream(suite_) << (small_suite() ? kSmallSuite : kSuite);
     std::ofstream(root_ / "sweep-notes.md") << kNotes;
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -107,16 +142,18 @@ class SweepTest : public ::testing::Test {
 
   fs::path root_;
   std::string suite_;
+  // Rows of one complete run: 12 grid rows and 16 of the searches (small: 8 and 17).
+  const std::size_t rows_ = small_suite() ? 25u : 28u;
 };
 
 TEST_F(SweepTest, SameResultsAtOneAndTwoThreads) {
   run("--jobs 1 --out " + dir("j1"));
   run("--jobs 2 --out " + dir("j2"));
   const auto a = comparable(dir("j1")), b = comparable(dir("j2"));
-  ASSERT_EQ(a.size(), 28u);  // 12 grid rows and 16 of the searches
+  ASSERT_EQ(a.size(), rows_);
   EXPECT_EQ(a, b);
   // The unsorted files agree too: results.csv is rewritten in expansion order at the end.
-  EXPECT_EQ(read_csv_file(dir("j1") + "/results.csv").rows.size(), 28u);
+  EXPECT_EQ(read_csv_file(dir("j1") + "/results.csv").rows.size(), rows_);
   for (const char* f : {"certificates.csv", "horizons.csv", "report.md", "environment.json", "suite.toml"}) {
     EXPECT_TRUE(fs::exists(dir("j2") + "/" + f)) << f;
   }
@@ -129,7 +166,7 @@ TEST_F(SweepTest, MergedShardsEqualTheUnshardedRun) {
   const auto s1 = comparable(dir("s1")), s2 = comparable(dir("s2"));
   EXPECT_FALSE(s1.empty());
   EXPECT_FALSE(s2.empty());
-  EXPECT_EQ(s1.size() + s2.size(), 28u);
+  EXPECT_EQ(s1.size() + s2.size(), rows_);
   const auto m = run_command(
       tcbench_binary() + " merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"), true);
   ASSERT_EQ(m.exit_code, 0) << m.out;
@@ -153,7 +190,7 @@ TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
   ASSERT_EQ(r.exit_code, 130) << r.out;
   EXPECT_NE(r.out.find("--resume"), std::string::npos) << r.out;
   const auto partial = comparable(dir("cut"));
-  EXPECT_LT(partial.size(), 28u);
+  EXPECT_LT(partial.size(), rows_);
   // Without --resume the existing results are refused and left untouched.
   const auto refused = run_command(tcbench_binary() + " run " + suite_ + " -q --out " + dir("cut"), true);
   EXPECT_EQ(refused.exit_code, 2) << refused.out;
@@ -167,7 +204,7 @@ TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {
 TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
   run("--jobs 2 --out " + dir("full"));
   const auto full = comparable(dir("full"));
-  ASSERT_EQ(full.size(), 28u);
+  ASSERT_EQ(full.size(), rows_);
 
   // Starts a slow run of the suite in the background (timing mode repeats every closed loop 5 times,
   // so each scenario takes most of a second or more; the rows are the same), waits until its first row
@@ -191,7 +228,7 @@ TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
       << r.out;
   const auto partial = comparable(dir("cut"));
   EXPECT_GE(partial.size(), 1u);
-  EXPECT_LT(partial.size(), 28u);
+  EXPECT_LT(partial.size(), rows_);
   run("--jobs 2 --resume --out " + dir("cut"));
   EXPECT_EQ(comparable(dir("cut")), full);
 
