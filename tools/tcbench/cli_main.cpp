@@ -1,6 +1,7 @@
 // tcbench::main (tcbench/cli/main.hpp): the command line of tcbench, which benchmarks terminal-cost
 // strategies for nonlinear MPC. One file per verb; this file only dispatches and turns errors into exit
-// codes (0 ok, 1 failure, 2 usage or input error); every error is printed as one line.
+// codes (0 ok, 1 failure, including a file that cannot be written, 2 usage or input error); every error is
+// printed as one line.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -12,6 +13,7 @@
 #include "one_line.hpp"
 #include "tcbench/cli/main.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/io/io_error.hpp"
 #include "tcbench/spelling.hpp"
 #include "tcbench/version.hpp"
 
@@ -42,6 +44,9 @@ int reporting_errors(const F& f) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
+  } catch (const tcbench::IoError& e) {  // the machine's fault, not the input's
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    return kExitFailure;
   } catch (const tcbench::Error& e) {
     std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "disk_failure.hpp"
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/sweeper.hpp"
@@ -189,7 +190,8 @@ int run_suite(const RunArgs& a) {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   Progress progress(a.quiet);
-  const SweepSummary s = run_sweep(spec, scenarios, o, &progress);
+  const SweepSummary s = saving_rows_on_failure(o.out_dir, resume_hint,
+                                                [&] { return run_sweep(spec, scenarios, o, &progress); });
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (s.dropped_partial_rows > 0) {
@@ -197,7 +199,8 @@ int run_suite(const RunArgs& a) {
                o.out_dir);
   }
 
-  const ReportResult report = write_report(o.out_dir, ReportOptions{});
+  const ReportResult report = saving_rows_on_failure(
+      o.out_dir, resume_hint, [&] { return write_report(o.out_dir, ReportOptions{}); });
   if (s.interrupted) {
     fmt::print(stderr,
                "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"

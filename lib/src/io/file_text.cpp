@@ -1,14 +1,11 @@
 #include "tcbench/io/file_text.hpp"
 
-#include <fmt/format.h>
-
 #include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 
-#include "tcbench/error.hpp"
+#include "tcbench/io/io_error.hpp"
 
 namespace tcbench {
 
@@ -25,9 +22,7 @@ void write_file_text(const std::filesystem::path& path, std::string_view text) {
   // stdio rather than a stream: fclose reports the error of the final flush (a full disk shows
   // there), and errno says why.
   std::FILE* file = std::fopen(path.c_str(), "wb");
-  const auto fail = [&](int error) {
-    throw Error(fmt::format("{}: cannot write file ({})", path.string(), std::strerror(error)));
-  };
+  const auto fail = [&](int error) { throw IoError(path.string(), "cannot write file", error); };
   if (file == nullptr) fail(errno);
   const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
   const int write_error = errno;
@@ -38,10 +33,15 @@ void write_file_text(const std::filesystem::path& path, std::string_view text) {
 void replace_file_text(const std::filesystem::path& path, std::string_view text) {
   std::filesystem::path temp = path;
   temp += ".tmp";
-  write_file_text(temp, text);
   std::error_code ec;
+  try {
+    write_file_text(temp, text);
+  } catch (const IoError&) {
+    std::filesystem::remove(temp, ec);  // PATH itself is untouched; leave no stray copy beside it
+    throw;
+  }
   std::filesystem::rename(temp, path, ec);
-  if (ec) throw Error(fmt::format("{}: cannot replace file ({})", path.string(), ec.message()));
+  if (ec) throw IoError(path.string(), "cannot replace file", ec.value());
 }
 
 }  // namespace tcbench

@@ -272,11 +272,7 @@ void from_json(const nlohmann::json& j, Environment& env) {
 
 void write_environment_file(const std::string& path, const Environment& env) {
   const nlohmann::json j = env;
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(fmt::format("{}: cannot write file ({})", path, std::strerror(errno)));
-  out << j.dump(2) << '\n';
-  out.close();
-  if (!out) throw Error(fmt::format("{}: cannot write file", path));
+  write_file_text(path, j.dump(2) + '\n');
 }
 
 Environment read_environment_file(const std::string& path) {

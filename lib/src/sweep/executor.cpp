@@ -5,6 +5,7 @@
 
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/io/io_error.hpp"
 #include "tcbench/io/trajectory_csv.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
 #include "tcbench/stopwatch.hpp"
@@ -92,6 +93,8 @@ ResultRecord Executor::row(const Scenario& s) {
                       trajectory_csv(out.loop, TrajectoryColumns::kStatesAndInputs));
     }
     return std::move(out.record);
+  } catch (const IoError&) {
+    throw;  // the disk failed, not the scenario: the sweep stops (the CLI says what is safe)
   } catch (const std::exception& e) {
     return error_record(s, e.what(), watch.wall_s());
   }

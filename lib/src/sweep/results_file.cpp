@@ -4,11 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/io/io_error.hpp"
 #include "tcbench/io/results_schema.hpp"
 
 namespace tcbench::detail {
@@ -17,7 +19,8 @@ namespace fs = std::filesystem;
 ResultsFile::ResultsFile(const std::string& path, const std::vector<std::string>& header) {
   const bool fresh = !fs::exists(path) || fs::file_size(path) == 0;
   file_ = std::fopen(path.c_str(), "a");
-  if (file_ == nullptr) throw Error(fmt::format("cannot open {} for writing", path));
+  if (file_ == nullptr) throw IoError(path, "cannot open for writing", errno);
+  path_ = path;
   if (fresh) append(header);
 }
 
@@ -28,10 +31,14 @@ ResultsFile::~ResultsFile() {
 void ResultsFile::append(const std::vector<std::string>& fields) {
   const std::string line = csv_line(fields);
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::fputs(line.c_str(), file_);  // csv_line ends the record
-  // On disk before the next scenario starts: a crash or kill loses at most the rows in flight.
-  std::fflush(file_);
-  ::fsync(::fileno(file_));
+  // After a failed write stdio may still hold part of a row; another row behind it would be garbled.
+  if (failed_ != 0) throw IoError(path_, "cannot write file", failed_);
+  // On disk before the next scenario starts: a crash or kill loses at most the rows in flight. Every
+  // step is checked: a full disk may show at the write, the flush or only the sync.
+  if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0 || ::fsync(::fileno(file_)) != 0) {
+    failed_ = errno;
+    throw IoError(path_, "cannot write file", failed_);
+  }
 }
 
 namespace {
@@ -83,6 +90,16 @@ std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vec
     fs::resize_file(path, keep);
   }
   return rows;
+}
+
+std::size_t saved_rows(const std::string& path) noexcept {
+  try {
+    const auto text = read_file_text(path);
+    if (!text) return 0;
+    return read_csv_string(std::string_view(*text).substr(0, complete_lines(*text)), path).rows.size();
+  } catch (const std::exception&) {
+    return 0;  // malformed (or out of memory): nothing we could vouch for
+  }
 }
 
 void sort_results(const std::string& path, const RowOrder& order) {

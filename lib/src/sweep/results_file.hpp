@@ -16,17 +16,21 @@ namespace tcbench::detail {
 
 class ResultsFile {
  public:
-  /// Opens `path` for appending; a new or empty file gets `header` first. Throws tcbench::Error.
+  /// Opens `path` for appending; a new or empty file gets `header` first. Throws tcbench::IoError.
   ResultsFile(const std::string& path, const std::vector<std::string>& header);
   ~ResultsFile();
   ResultsFile(const ResultsFile&) = delete;
   ResultsFile& operator=(const ResultsFile&) = delete;
 
-  /// Thread-safe; the row is flushed and synced before this returns.
+  /// Thread-safe; the row is flushed and synced before this returns. Throws tcbench::IoError when it
+  /// cannot be (then and for every later row: the rows before it stay intact, a partial one is what
+  /// --resume drops).
   void append(const std::vector<std::string>& fields);
 
  private:
   std::FILE* file_ = nullptr;
+  std::string path_;
+  int failed_ = 0;  ///< errno of the first failed write, 0 while none failed
   std::mutex mutex_;
 };
 
@@ -37,6 +41,10 @@ class ResultsFile {
 /// the suite does not have.
 std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vector<std::string>& header,
                                          const RowOrder& order, std::size_t& dropped_partial_rows);
+
+/// How many finished rows `path` holds on disk (complete lines after the header; 0 when it is missing
+/// or unreadable): what a sweep stopped by a failing disk has saved for --resume.
+std::size_t saved_rows(const std::string& path) noexcept;
 
 /// Rewrites `path` with its rows in the order of `order`, unknown rows last in file order.
 void sort_results(const std::string& path, const RowOrder& order);

@@ -15,7 +15,7 @@ namespace tcbench {
 [[nodiscard]] std::optional<std::string> read_file_text(const std::filesystem::path& path);
 
 /// Writes `text` to `path`, replacing what was there, and checks that every byte reached the file.
-/// Throws tcbench::Error "PATH: cannot write file (REASON)" with the system's reason (e.g. "No space
+/// Throws tcbench::IoError "PATH: cannot write file (REASON)" with the system's reason (e.g. "No space
 /// left on device").
 void write_file_text(const std::filesystem::path& path, std::string_view text);
 

@@ -82,8 +82,8 @@ std::string mumps_version();
 void to_json(nlohmann::json& j, const Environment& env);
 void from_json(const nlohmann::json& j, Environment& env);
 
-/// Writes to_json(env) as indented JSON (2 spaces, trailing newline). Throws Error when the file
-/// cannot be written.
+/// Writes to_json(env) as indented JSON (2 spaces, trailing newline). Throws IoError (naming the
+/// system's reason) when the file cannot be written.
 void write_environment_file(const std::string& path, const Environment& env);
 
 /// Reads a manifest written by write_environment_file. Throws Error "PATH: ..." when the file cannot
