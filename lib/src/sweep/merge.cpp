@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 
+#include "sweep/output_directory.hpp"
 #include "sweep/row_order.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
@@ -119,6 +120,7 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
       quadratic_parts.add(read_csv_file((d / "quadratic_parts.csv").string()), {"system", "terminal", "row"});
     }
   }
+  detail::OutputDirectory out_dir(out);  // locked before anything in it is changed
   std::error_code ec;
   fs::create_directories(fs::path(out) / "trajectories", ec);
   if (ec) throw Error(fmt::format("cannot create output directory {}: {}", out, ec.message()));
@@ -174,7 +176,8 @@ MergeSummary merge_outputs(const std::vector<std::string>& inputs, const std::st
     fs::copy(first / "terminal_files", fs::path(out) / "terminal_files",
              fs::copy_options::overwrite_existing | fs::copy_options::recursive);
   write_horizons_csv(out, suite ? &*suite : nullptr, scenarios);
-  return {rows.size(), results.duplicates};
+  out_dir.keep();
+  return {rows.size(), results.duplicates, out_dir.lock()};
 }
 
 }  // namespace tcbench

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "sweep/executor.hpp"
+#include "sweep/output_directory.hpp"
 #include "sweep/results_file.hpp"
 #include "sweep/row_order.hpp"
 #include "sweep/side_files.hpp"
@@ -32,21 +33,6 @@ int max_state_dim(const SuiteSpec& spec) {
   int n = 0;
   for (const auto& s : spec.systems) n = std::max(n, s.nx);
   return n;
-}
-
-// Creates DIR and opens results.csv before the (possibly long) training, so that an unwritable
-// DIR fails at once; a directory created here is removed again then.
-std::unique_ptr<detail::ResultsFile> open_results(const fs::path& dir, const std::string& path, int max_nx) {
-  std::error_code ec;
-  const bool dir_existed = fs::exists(dir, ec);
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(fmt::format("cannot create output directory {}: {}", dir.string(), ec.message()));
-  try {
-    return std::make_unique<detail::ResultsFile>(path, results_header(max_nx));
-  } catch (const Error&) {
-    if (!dir_existed) fs::remove_all(dir, ec);
-    throw;
-  }
 }
 
 void run_grid(const std::vector<const Scenario*>& todo, const SweepContext& c, Executor& ex,
@@ -184,6 +170,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   SweepSummary summary;
   SweepContext c{spec, options, observer, fs::path(options.out_dir), max_state_dim(spec), {}, nullptr};
   const std::string results_path = (c.dir / "results.csv").string();
+  detail::OutputDirectory out_dir(c.dir);  // locked before anything in DIR is read or changed
   if (!options.resume && fs::exists(results_path) && fs::file_size(results_path) > 0) {
     throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
                             results_path));
@@ -198,7 +185,10 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
       options.resume ? detail::resumable_rows(results_path, results_header(c.max_nx), order,
                                               summary.dropped_partial_rows)
                      : std::vector<ResultRecord>{};
-  c.results = open_results(c.dir, results_path, c.max_nx);
+  // Opened before the (possibly long) training, so that an unwritable DIR fails at once.
+  c.results = std::make_unique<detail::ResultsFile>(results_path, results_header(c.max_nx));
+  out_dir.keep();
+  summary.lock = out_dir.lock();
   std::error_code ec;
   if (options.write_trajectories) fs::create_directories(c.dir / "trajectories", ec);
   detail::OutcomeStore store(known_outcomes(done_rows));

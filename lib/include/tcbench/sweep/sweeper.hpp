@@ -12,9 +12,11 @@
 
 #include <atomic>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "tcbench/io/directory_lock.hpp"
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/minimal_horizons.hpp"
@@ -69,11 +71,16 @@ struct SweepSummary {
   double wall_s = 0.0;
   int threads = 1;
   std::string timing_mode;  ///< "parallel-throughput" or "serial-timing"
+  /// DIR stays locked against other tcbench processes while this summary (or a copy) lives, so that
+  /// the caller writes the report under the same lock.
+  std::shared_ptr<const DirectoryLock> lock;
 };
 
-/// Throws tcbench::Error when DIR cannot be created or written, when it already holds results and
-/// `resume` is false, or, with `resume`, when DIR/results.csv is malformed, has other columns or
-/// holds scenarios that are not in `scenarios` (nothing is touched then).
+/// Throws DirectoryInUse when another process holds DIR (tcbench/io/directory_lock.hpp), IoError when
+/// a file cannot be written (the rows written before it stay), and tcbench::Error when DIR cannot be
+/// created, when it already holds results and `resume` is false, or, with `resume`, when
+/// DIR/results.csv is malformed, has other columns or holds scenarios that are not in `scenarios`
+/// (nothing is touched then).
 SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios,
                        const SweepOptions& options, SweepObserver* observer = nullptr);
 
