@@ -11,6 +11,7 @@
 
 #include "cli_common.hpp"
 #include "one_line.hpp"
+#include "tcbench/allocation_settings.hpp"
 #include "tcbench/cli/main.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/io_error.hpp"
@@ -62,6 +63,14 @@ namespace tcbench {
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
+  // Before anything allocates much (a bad TCBENCH_MALLOC is an input error: one line, status 2).
+  if (const int status = reporting_errors([] {
+        (void)apply_allocation_settings();
+        return kExitOk;
+      });
+      status != kExitOk) {
+    return status;
+  }
   CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", "tcbench"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "tcbench " + std::string(kVersion));

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "io/process.hpp"
+#include "tcbench/allocation_settings.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
 
@@ -166,6 +167,7 @@ Environment parse_environment(const nlohmann::json& j) {
   read_int(j, "threads", e.threads);
   read_string(j, "timing_mode", e.timing_mode);
   read_strings(j, "backends", e.backends);
+  read_string(j, "allocation", e.allocation);
   return e;
 }
 
@@ -235,6 +237,7 @@ Environment collect_environment(int threads, std::string timing_mode, const Envi
   e.os_release = os_release_name(read_text("/etc/os-release"));
   e.threads = threads;
   e.timing_mode = std::move(timing_mode);
+  e.allocation = allocation_settings();
   return e;
 }
 
@@ -259,6 +262,7 @@ void to_json(nlohmann::json& j, const Environment& e) {
       {"threads", e.threads},
       {"timing_mode", e.timing_mode},
       {"backends", e.backends},
+      {"allocation", e.allocation},
   };
 }
 

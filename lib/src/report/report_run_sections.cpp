@@ -74,6 +74,8 @@ MarkdownTable environment_table(const Environment& e) {
     for (const auto& b : e.backends) names.push_back(markdown_code(b));
     t.add_row({"OCP back ends", fmt::format("{}", fmt::join(names, ", "))});
   }
+  // It changes the timings by a quarter (docs/allocation.md); older manifests do not say.
+  if (!e.allocation.empty()) t.add_row({"memory allocation", text_or_na(e.allocation)});
   return t;
 }
 

@@ -21,6 +21,7 @@
 ///     PRETTY_NAME of /etc/os-release.
 ///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode).
 ///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
+///   * allocation: allocation_settings() (tcbench/allocation_settings.hpp), what this process applied.
 
 #include <string>
 #include <vector>
@@ -51,6 +52,8 @@ struct Environment {
   /// The OCP back ends ("ipopt", "riccati") of the run's solver profiles, in the profiles' order, each
   /// once; empty in manifests of older runs.
   std::vector<std::string> backends;
+  /// The malloc settings of the run (allocation_settings.hpp); empty in manifests of older runs.
+  std::string allocation;
 
   friend bool operator==(const Environment&, const Environment&) = default;
 };
