@@ -1,6 +1,7 @@
 // tcbench::main (tcbench/cli/main.hpp): the command line of tcbench, which benchmarks terminal-cost
 // strategies for nonlinear MPC. One file per verb; this file only dispatches and turns errors into exit
-// codes (0 ok, 1 failure, 2 usage or input error); every error is printed as one line.
+// codes (0 ok, 1 failure, including a file that cannot be written, 2 usage or input error); every error is
+// printed as one line.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -10,8 +11,10 @@
 
 #include "cli_common.hpp"
 #include "one_line.hpp"
+#include "tcbench/allocation_settings.hpp"
 #include "tcbench/cli/main.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/io/io_error.hpp"
 #include "tcbench/spelling.hpp"
 #include "tcbench/sweep/worker.hpp"
 #include "tcbench/version.hpp"
@@ -43,6 +46,9 @@ int reporting_errors(const F& f) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
+  } catch (const tcbench::IoError& e) {  // the machine's fault, not the input's
+    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    return kExitFailure;
   } catch (const tcbench::Error& e) {
     std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
     return kExitUsage;
@@ -58,6 +64,14 @@ namespace tcbench {
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
+  // Before anything allocates much (a bad TCBENCH_MALLOC is an input error: one line, status 2).
+  if (const int status = reporting_errors([] {
+        (void)apply_allocation_settings();
+        return kExitOk;
+      });
+      status != kExitOk) {
+    return status;
+  }
   // A worker process of a sweep (sweep/worker.hpp), started by `run` as this same executable: after
   // the program's setup, so that it knows the program's systems and strategies.
   if (argc == 2 && argv[1] == kSweepWorkerFlag) return run_sweep_worker();

@@ -1,6 +1,5 @@
 #include "sweep/scenario_row.hpp"
 
-#include "tcbench/io/file_text.hpp"
 #include "tcbench/io/trajectory_csv.hpp"
 #include "tcbench/stopwatch.hpp"
 #include "tcbench/sweep/scenario_runner.hpp"
@@ -14,18 +13,17 @@ ResultRecord error_record(const Scenario& s, std::string message, double wall_s)
   return r;
 }
 
-ResultRecord scenario_row(const Scenario& s, const Problem& problem, const TerminalCost& cost,
-                          OcpSolver& solver, const ReferenceResult& reference, int repeats,
-                          const std::filesystem::path& trajectory_file) {
+ScenarioRow scenario_row(const Scenario& s, const Problem& problem, const TerminalCost& cost,
+                         OcpSolver& solver, const ReferenceResult& reference, int repeats,
+                         bool with_trajectory) {
   const Stopwatch watch;
   try {
     ScenarioOutcome out = run_scenario(s, problem, cost, solver, reference, ScenarioRunOptions{repeats});
-    if (!trajectory_file.empty()) {
-      write_file_text(trajectory_file, trajectory_csv(out.loop, TrajectoryColumns::kStatesAndInputs));
-    }
-    return std::move(out.record);
+    ScenarioRow row{std::move(out.record), {}};
+    if (with_trajectory) row.trajectory_csv = trajectory_csv(out.loop, TrajectoryColumns::kStatesAndInputs);
+    return row;
   } catch (const std::exception& e) {
-    return error_record(s, e.what(), watch.wall_s());
+    return {error_record(s, e.what(), watch.wall_s()), {}};
   }
 }
 

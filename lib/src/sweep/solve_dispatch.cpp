@@ -9,6 +9,7 @@
 #include "sweep/scenario_row.hpp"
 #include "sweep/worker_protocol.hpp"
 #include "tcbench/io/csv.hpp"
+#include "tcbench/io/file_text.hpp"
 #include "tcbench/stopwatch.hpp"
 
 namespace tcbench::detail {
@@ -103,33 +104,38 @@ ReferenceResult SolveDispatch::reference(const Scenario& s) {
 ResultRecord SolveDispatch::row(const Scenario& s, const TrainedTerminal& trained,
                                 const ReferenceResult& reference,
                                 const std::filesystem::path& trajectory_file) {
-  const int repeats = c_.options.timing ? std::max(1, c_.options.timing_repeats) : 1;
-  if (!in_worker(s)) {
-    return scenario_row(s, c_.problems[s.system_index], *trained.cost, solvers_.for_scenario(s), reference,
-                        repeats, trajectory_file);
-  }
+  ScenarioRow out =
+      in_worker(s) ? row_in_worker(s, trained, reference, !trajectory_file.empty())
+                   : scenario_row(s, c_.problems[s.system_index], *trained.cost, solvers_.for_scenario(s),
+                                  reference, repeats(), !trajectory_file.empty());
+  // The trajectory before the row: a row in results.csv always has its complete trajectory file.
+  if (!out.trajectory_csv.empty()) write_file_text(trajectory_file, out.trajectory_csv);
+  return std::move(out.record);
+}
+
+int SolveDispatch::repeats() const { return c_.options.timing ? std::max(1, c_.options.timing_repeats) : 1; }
+
+ScenarioRow SolveDispatch::row_in_worker(const Scenario& s, const TrainedTerminal& trained,
+                                         const ReferenceResult& reference, bool with_trajectory) {
   const Stopwatch watch;
-  const json job = {{"job", kScenarioJob},
-                    {"scenario", scenario_json(s)},
-                    {"reference", reference_json(reference)},
-                    {"repeats", repeats},
-                    {"trajectory", trajectory_file.string()},
-                    {"max_nx", c_.max_nx}};
+  const json job = {
+      {"job", kScenarioJob},  {"scenario", scenario_json(s)},  {"reference", reference_json(reference)},
+      {"repeats", repeats()}, {"trajectory", with_trajectory}, {"max_nx", c_.max_nx}};
   // A loop checks its time limit before each step, so it may overrun by a step: the worker gets half
   // the limit again and 5 s more before it counts as hung.
   const double limit = s.closed_loop.time_limit_s;
-  const double timeout = std::isfinite(limit) ? repeats * limit * 1.5 + 5.0 : limit;
+  const double timeout = std::isfinite(limit) ? repeats() * limit * 1.5 + 5.0 : limit;
   std::string failure;
   const auto answer = call(s, job, timeout, failure, &trained);
   if (!answer) {
-    ResultRecord r = error_record(s, failure + " while it ran this scenario", watch.wall_s());
-    r.status = ScenarioStatus::kCrashed;
-    return r;
+    ScenarioRow crashed{error_record(s, failure + " while it ran this scenario", watch.wall_s()), {}};
+    crashed.record.status = ScenarioStatus::kCrashed;
+    return crashed;
   }
   if (const auto it = answer->find("error"); it != answer->end()) {
-    return error_record(s, it->get<std::string>(), watch.wall_s());
+    return {error_record(s, it->get<std::string>(), watch.wall_s()), {}};
   }
-  return parse_row(answer->at("row"), c_.max_nx);
+  return {parse_row(answer->at("row"), c_.max_nx), answer->at("trajectory").get<std::string>()};
 }
 
 }  // namespace tcbench::detail

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "sweep/scenario_row.hpp"
 #include "sweep/worker_process.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
@@ -46,7 +47,8 @@ class SolveDispatch {
 
   /// V_inf of the scenario's initial state.
   ReferenceResult reference(const Scenario& s);
-  /// The scenario's row (its trajectory written to `trajectory_file` unless empty).
+  /// The scenario's row, its trajectory written to `trajectory_file` first unless that is empty.
+  /// Throws IoError when a file cannot be written (the sweep stops; a failed loop is a row).
   ResultRecord row(const Scenario& s, const TrainedTerminal& trained, const ReferenceResult& reference,
                    const std::filesystem::path& trajectory_file);
   /// Whether worker processes are in use at all.
@@ -54,6 +56,9 @@ class SolveDispatch {
 
  private:
   [[nodiscard]] bool in_worker(const Scenario& s) const;
+  [[nodiscard]] int repeats() const;
+  ScenarioRow row_in_worker(const Scenario& s, const TrainedTerminal& trained,
+                            const ReferenceResult& reference, bool with_trajectory);
   // The answer to `job` from an idle worker (a new one if none is idle); nothing when the worker
   // crashed, with `failure` saying how.
   // `trained`, when given, is sent along to a worker that does not hold it yet.

@@ -37,10 +37,10 @@ class WorkerState {
     }
     if (const auto it = job.find("terminal"); it != job.end()) costs_[s.training_id] = restore(*it, p);
     const TerminalCost& cost = *costs_.at(s.training_id);
-    const ResultRecord r =
+    const detail::ScenarioRow r =
         detail::scenario_row(s, p, cost, solver(s), detail::reference_from_json(job.at("reference")),
-                             job.at("repeats").get<int>(), job.at("trajectory").get<std::string>());
-    return {{"row", result_fields(r, job.at("max_nx").get<int>())}};
+                             job.at("repeats").get<int>(), job.at("trajectory").get<bool>());
+    return {{"row", result_fields(r.record, job.at("max_nx").get<int>())}, {"trajectory", r.trajectory_csv}};
   }
 
  private:

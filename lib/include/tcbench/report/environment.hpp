@@ -21,6 +21,7 @@
 ///     PRETTY_NAME of /etc/os-release.
 ///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode).
 ///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
+///   * allocation: allocation_settings() (tcbench/allocation_settings.hpp), what this process applied.
 
 #include <string>
 #include <vector>
@@ -51,6 +52,8 @@ struct Environment {
   /// The OCP back ends ("ipopt", "riccati") of the run's solver profiles, in the profiles' order, each
   /// once; empty in manifests of older runs.
   std::vector<std::string> backends;
+  /// The malloc settings of the run (allocation_settings.hpp); empty in manifests of older runs.
+  std::string allocation;
 
   friend bool operator==(const Environment&, const Environment&) = default;
 };
@@ -82,8 +85,8 @@ std::string mumps_version();
 void to_json(nlohmann::json& j, const Environment& env);
 void from_json(const nlohmann::json& j, Environment& env);
 
-/// Writes to_json(env) as indented JSON (2 spaces, trailing newline). Throws Error when the file
-/// cannot be written.
+/// Writes to_json(env) as indented JSON (2 spaces, trailing newline). Throws IoError (naming the
+/// system's reason) when the file cannot be written.
 void write_environment_file(const std::string& path, const Environment& env);
 
 /// Reads a manifest written by write_environment_file. Throws Error "PATH: ..." when the file cannot
