@@ -218,10 +218,13 @@ int run_suite(const RunArgs& a) {
     return 130;
   }
   if (!a.quiet) {
-    fmt::print(stderr, "{} scenarios run ({} skipped), {} converged, {} errors{}, {:.1f} s on {} {} ({})\n",
-               s.run, s.skipped, s.converged, s.errors,
-               s.crashed > 0 ? fmt::format(", {} crashed", s.crashed) : "", s.wall_s, s.threads,
-               s.worker_processes > 0 ? "worker processes" : "threads", s.timing_mode);
+    fmt::print(
+        stderr,
+        "{} scenarios run ({} skipped), {} converged, {} errors{}, {:.1f} s on {} {} ({}); {:.1f} s of "
+        "solving, {:.2f} jobs busy on average\n",
+        s.run, s.skipped, s.converged, s.errors, s.crashed > 0 ? fmt::format(", {} crashed", s.crashed) : "",
+        s.wall_s, s.threads, s.worker_processes > 0 ? "worker processes" : "threads", s.timing_mode,
+        s.solving_s, s.wall_s > 0 ? s.solving_s / s.wall_s : 0.0);
     fmt::print(stderr, "report: {}\n", report.report_path);
   }
   return kExitOk;

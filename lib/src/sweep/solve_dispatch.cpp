@@ -27,6 +27,19 @@ ResultRecord parse_row(const json& fields, int max_nx) {
   return std::move(rows.front());
 }
 
+// Adds the wall time of its scope to a sweep's solving time.
+class SolvingTime {
+ public:
+  explicit SolvingTime(std::atomic<std::int64_t>& total) : total_(total) {}
+  ~SolvingTime() { total_ += static_cast<std::int64_t>(watch_.wall_s() * 1e9); }
+  SolvingTime(const SolvingTime&) = delete;
+  SolvingTime& operator=(const SolvingTime&) = delete;
+
+ private:
+  std::atomic<std::int64_t>& total_;
+  const Stopwatch watch_;
+};
+
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
 }  // namespace
@@ -89,6 +102,7 @@ void SolveDispatch::count_crash(const Scenario& s, const std::string& failure) {
 }
 
 ReferenceResult SolveDispatch::reference(const Scenario& s) {
+  const SolvingTime timed(solving_ns_);
   if (!in_worker(s)) {
     return infinite_horizon_cost(c_.problems[s.system_index], solvers_.for_scenario(s), s.x0, s.reference);
   }
@@ -104,6 +118,7 @@ ReferenceResult SolveDispatch::reference(const Scenario& s) {
 ResultRecord SolveDispatch::row(const Scenario& s, const TrainedTerminal& trained,
                                 const ReferenceResult& reference,
                                 const std::filesystem::path& trajectory_file) {
+  const SolvingTime timed(solving_ns_);
   ScenarioRow out =
       in_worker(s) ? row_in_worker(s, trained, reference, !trajectory_file.empty())
                    : scenario_row(s, c_.problems[s.system_index], *trained.cost, solvers_.for_scenario(s),

@@ -9,6 +9,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -51,6 +52,9 @@ class SolveDispatch {
   /// Throws IoError when a file cannot be written (the sweep stops; a failed loop is a row).
   ResultRecord row(const Scenario& s, const TrainedTerminal& trained, const ReferenceResult& reference,
                    const std::filesystem::path& trajectory_file);
+  /// Wall time spent in reference() and row() so far, summed over the threads calling them: what the
+  /// sweep spent solving (in a worker or in this process), against which its serial part shows.
+  [[nodiscard]] double solving_s() const { return 1e-9 * static_cast<double>(solving_ns_.load()); }
   /// Whether worker processes are in use at all.
   [[nodiscard]] bool has_workers() const { return !command_.empty(); }
 
@@ -72,6 +76,7 @@ class SolveDispatch {
   std::mutex idle_mutex_;
   std::vector<std::unique_ptr<WorkerProcess>> idle_;
   std::atomic<int> crashes_in_row_{0};
+  std::atomic<std::int64_t> solving_ns_{0};
 };
 
 }  // namespace tcbench::detail

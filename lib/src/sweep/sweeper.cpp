@@ -239,6 +239,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   summary.converged = counts.converged.load();
   summary.errors = counts.errors.load();
   summary.crashed = counts.crashed.load();
+  summary.solving_s = solves.solving_s();
   summary.stopped_because = c.abort_reason;
   summary.search_groups = my_searches.size();
   summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo.size());

@@ -82,9 +82,13 @@ struct SweepSummary {
   /// Every row finished until then is in results.csv, and --resume goes on from there.
   std::string stopped_because;
   double wall_s = 0.0;
+  /// Wall time the jobs spent solving (V_inf and closed loops, in workers or threads), summed over
+  /// the jobs: solving_s / (threads wall_s) is how busy they were; at one job, 1 - solving_s / wall_s
+  /// is the sweep's serial fraction (training, set-up, files), the part more jobs cannot shorten.
+  double solving_s = 0.0;
   int threads = 1;
   int worker_processes = 0;  ///< at most this many worker processes solved Ipopt scenarios (0: none)
-  std::string timing_mode;  ///< "parallel-throughput" or "serial-timing"
+  std::string timing_mode;   ///< "parallel-throughput" or "serial-timing"
   /// DIR stays locked against other tcbench processes while this summary (or a copy) lives, so that
   /// the caller writes the report under the same lock.
   std::shared_ptr<const DirectoryLock> lock;
