@@ -439,6 +439,25 @@ TEST(Report, NamesTheBackEndOfRowsNotSolvedByIpopt) {
   EXPECT_NE(s.find("| OCP back ends | `riccati` |"), std::string::npos);
 }
 
+// A sweep whose Ipopt scenarios ran in worker processes says so, and that no solve waited for the
+// MUMPS lock; environment.json keeps the count.
+TEST(Report, WorkerProcessesAreNamedInTheEnvironment) {
+  TempDir dir("workers");
+  write_fixture(dir.path(), fixture_rows());
+  Environment env = read_environment_file((dir.path() / "environment.json").string());
+  env.worker_processes = 2;
+  write_environment_file((dir.path() / "environment.json").string(), env);
+  EXPECT_EQ(read_environment_file((dir.path() / "environment.json").string()).worker_processes, 2);
+  write_report(dir.path().string(), no_plots());
+  const std::string s = squash(read_file(dir.path() / "report.md"));
+  EXPECT_NE(s.find("| worker processes | 2 |"), std::string::npos) << s;
+  EXPECT_NE(s.find("measured with 2 worker processes in parallel: Ipopt solved in processes of their own, so "
+                   "no scenario waited for the MUMPS lock."),
+            std::string::npos)
+      << s;
+  EXPECT_EQ(s.find("threads in parallel"), std::string::npos);
+}
+
 TEST(Report, TablesFailuresAndEnvironment) {
   TempDir dir("tables");
   write_fixture(dir.path(), fixture_rows());

@@ -165,6 +165,7 @@ Environment parse_environment(const nlohmann::json& j) {
   read_string(j, "os", e.os);
   read_string(j, "os_release", e.os_release);
   read_int(j, "threads", e.threads);
+  read_int(j, "worker_processes", e.worker_processes);
   read_string(j, "timing_mode", e.timing_mode);
   read_strings(j, "backends", e.backends);
   read_string(j, "allocation", e.allocation);
@@ -260,6 +261,7 @@ void to_json(nlohmann::json& j, const Environment& e) {
       {"os", e.os},
       {"os_release", e.os_release},
       {"threads", e.threads},
+      {"worker_processes", e.worker_processes},
       {"timing_mode", e.timing_mode},
       {"backends", e.backends},
       {"allocation", e.allocation},

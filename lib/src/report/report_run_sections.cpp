@@ -40,7 +40,12 @@ std::string timing_sentence(const std::optional<Environment>& env) {
       "(MUMPS is not thread-safe, so its calls are serialised; `mumps_wait_s` in results.csv gives each "
       "scenario's waiting). `tcbench run --timing` measures with one thread, which gives contention-free "
       "numbers for comparison.";
-  if (env && env->threads > 0) {
+  if (env && env->worker_processes > 0) {
+    s += fmt::format(
+        " The timings below were measured with {} worker process{} in parallel: Ipopt solved in processes of "
+        "their own, so no scenario waited for the MUMPS lock.",
+        env->worker_processes, env->worker_processes == 1 ? "" : "es");
+  } else if (env && env->threads > 0) {
     s += env->threads == 1
              ? " The timings below were measured with one thread."
              : fmt::format(" The timings below were measured with {} threads in parallel.", env->threads);
@@ -68,6 +73,7 @@ MarkdownTable environment_table(const Environment& e) {
   if (!e.os_release.empty()) os += " (" + markdown_escape(e.os_release) + ")";
   t.add_row({"OS", os});
   t.add_row({"threads", fmt::format("{}", e.threads)});
+  if (e.worker_processes > 0) t.add_row({"worker processes", fmt::format("{}", e.worker_processes)});
   t.add_row({"timing mode", code_or_na(e.timing_mode)});
   if (!e.backends.empty()) {
     std::vector<std::string> names;

@@ -155,6 +155,7 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
   Environment env = collect_environment(summary.threads, summary.timing_mode,
                                         EnvironmentOptions{c.options.source_dir, c.options.build_type});
   env.backends = profile_backends(c.spec);
+  env.worker_processes = summary.worker_processes;
   write_environment_file((c.dir / "environment.json").string(), env);
 }
 

@@ -19,7 +19,8 @@
 ///   * cpu_model: the first "model name" of /proc/cpuinfo; hardware_threads:
 ///     std::thread::hardware_concurrency(); os: uname() "SYSNAME RELEASE MACHINE"; os_release:
 ///     PRETTY_NAME of /etc/os-release.
-///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode).
+///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode);
+///     worker_processes: set by the sweeper after collection.
 ///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
 ///   * allocation: allocation_settings() (tcbench/allocation_settings.hpp), what this process applied.
 
@@ -45,10 +46,11 @@ struct Environment {
   std::string mumps_version;     ///< see mumps_version()
   std::string cpu_model;         ///< e.g. "AMD EPYC 7B13"
   unsigned hardware_threads = 0;
-  std::string os;           ///< e.g. "Linux 6.1.0-18-amd64 x86_64"
-  std::string os_release;   ///< e.g. "Debian GNU/Linux 12 (bookworm)"
-  int threads = 0;          ///< worker threads of the run
-  std::string timing_mode;  ///< the sweeper's timing mode (free text, echoed in the report)
+  std::string os;            ///< e.g. "Linux 6.1.0-18-amd64 x86_64"
+  std::string os_release;    ///< e.g. "Debian GNU/Linux 12 (bookworm)"
+  int threads = 0;           ///< worker threads of the run
+  int worker_processes = 0;  ///< worker processes that solved its Ipopt scenarios (0: none, older runs)
+  std::string timing_mode;   ///< the sweeper's timing mode (free text, echoed in the report)
   /// The OCP back ends ("ipopt", "riccati") of the run's solver profiles, in the profiles' order, each
   /// once; empty in manifests of older runs.
   std::vector<std::string> backends;
