@@ -604,14 +604,23 @@ TEST(ReferenceParser, FindsSectionSignsOutsideReferences) {
 TEST(OutsideReferences, FindsPrivatePathsOnly) {
   const std::string text =
       "see ../"
-      "shared/theory.md; `shared/architecture.md`, shared/style.md. and shared/riccati-ip.md\n"
+      "shared"
+      "/theory.md; `shared"
+      "/architecture.md`, shared"
+      "/style.md. and shared"
+      "/riccati-ip.md\n"
       "git clone /work/main /tmp/x\n";
   const std::set<std::string> repo_names = {"theory.md", "architecture.md"};
   std::vector<std::string> found;
   for (const auto& [offset, what] : outside_references(text, repo_names)) found.push_back(what);
   EXPECT_THAT(found, testing::ElementsAre("../"
                                           "shared",
-                                          "shared/architecture.md", "shared/style.md", "shared/riccati-ip.md",
+                                          "shared"
+                                          "/architecture.md",
+                                          "shared"
+                                          "/style.md",
+                                          "shared"
+                                          "/riccati-ip.md",
                                           "/work/main"));
   EXPECT_THAT(outside_references("tests/work/x, build_shared/a.md, shared memory, the shared/ folder, "
                                  "docs/theory.md, architecture.md",

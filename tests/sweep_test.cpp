@@ -18,11 +18,16 @@ namespace fs = std::filesystem;
 using test::run_command;
 using test::tcbench_binary;
 
-const char* kSuite = R"(
+// The suite of the sweep tests; `small` is the same on a smaller workload for the sanitizer builds
+// (.ci/sanitizers sets TCBENCH_SWEEP_TEST_SUITE=small), which run 10-50 times slower: fewer steps and
+// horizons and a shorter search, still a grid, searches that stop at n_max and one that bisects and
+// verifies.
+std::string suite_text(bool small) {
+  return std::string(R"(
 [suite]
 name = "sweep-test"
-steps = 150
-
+)") + (small ? "steps = 60\nconvergence_tol = 0.05\n" : "steps = 150\n") +
+         R"(
 [[system]]
 name = "orbital"
 initial_states = [[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]
@@ -34,44 +39,18 @@ name = "none"
 name = "lqr"
 
 [horizons]
-list = [5, 10, 15]
-
+)" + (small ? "list = [5, 10]\n" : "list = [5, 10, 15]\n") +
+         R"(
 # The searches' closed loops are rows too: threads, shards and resume must keep them exact as well.
 [studies]
-min_horizon = { n_min = 1, n_max = 16, verify = 2 }
-
+)" +
+         (small ? "min_horizon = { n_min = 1, n_max = 12, verify = 1 }\n"
+                : "min_horizon = { n_min = 1, n_max = 16, verify = 2 }\n") +
+         R"(
 [report]
 notes = "sweep-notes.md"
 )";
-
-// The same tests on a smaller workload for the sanitizer builds (.ci/sanitizers sets
-// TCBENCH_SWEEP_TEST_SUITE=small), which run 10-50 times slower: fewer steps, horizons and a shorter
-// search, still a grid, searches that stop at n_max and one that bisects and verifies.
-const char* kSmallSuite = R"(
-[suite]
-name = "sweep-test"
-steps = 60
-convergence_tol = 0.05
-
-[[system]]
-name = "orbital"
-initial_states = [[0.4, -0.4, 0, 0], [0.2, 0.3, 0, 0]]
-
-[[terminal]]
-name = "none"
-
-[[terminal]]
-name = "lqr"
-
-[horizons]
-list = [5, 10]
-
-[studies]
-min_horizon = { n_min = 1, n_max = 12, verify = 1 }
-
-[report]
-notes = "sweep-notes.md"
-)";
+}
 
 bool small_suite() {
   const char* v = std::getenv("TCBENCH_SWEEP_TEST_SUITE");
@@ -88,7 +67,7 @@ class SweepTest : public ::testing::Test {
     fs::remove_all(root_);
     fs::create_directories(root_);
     suite_ = (root_ / "suite.toml").string();
-    std::ofstream(suite_) << (small_suite() ? kSmallSuite : kSuite);
+    std::ofstream(suite_) << suite_text(small_suite());
     std::ofstream(root_ / "sweep-notes.md") << kNotes;
   }
   void TearDown() override { fs::remove_all(root_); }

@@ -6,6 +6,12 @@
 
 namespace tcbench::detail {
 
+OcpSolver& ProfileSolvers::for_scenario(const Scenario& s) {
+  auto& slot = solvers_[s.solver_profile];
+  if (!slot) slot = make_ocp_solver(s.solver);
+  return *slot;
+}
+
 ResultRecord error_record(const Scenario& s, std::string message, double wall_s) {
   ResultRecord r = scenario_record(s);
   r.message = std::move(message);

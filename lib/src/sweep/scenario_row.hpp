@@ -2,6 +2,8 @@
 // One scenario from start to its results.csv record, the same in the sweep's threads and in its
 // worker processes: an exception becomes an error row (a task boundary), the sweep goes on. Private.
 
+#include <map>
+#include <memory>
 #include <string>
 
 #include "tcbench/io/results_schema.hpp"
@@ -12,6 +14,15 @@
 #include "tcbench/terminal/terminal_cost.hpp"
 
 namespace tcbench::detail {
+
+/// One solver per solver profile, made on first use by make_ocp_solver (a thread's, or a worker's).
+class ProfileSolvers {
+ public:
+  OcpSolver& for_scenario(const Scenario& s);
+
+ private:
+  std::map<std::string, std::unique_ptr<OcpSolver>> solvers_;
+};
 
 /// The row of a scenario that could not run (status `error`), `message` saying why.
 ResultRecord error_record(const Scenario& s, std::string message, double wall_s);

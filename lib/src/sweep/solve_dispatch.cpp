@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,18 +41,18 @@ class SolvingTime {
   const Stopwatch watch_;
 };
 
-std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
-
 }  // namespace
 
-OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) {
-  auto& slot = solvers_.local()[s.solver_profile];
-  if (!slot) slot = make_ocp_solver(s.solver);
-  return *slot;
-}
+OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) { return solvers_.local().for_scenario(s); }
 
 SolveDispatch::SolveDispatch(SweepContext& c, bool use_workers) : c_(c) {
-  if (use_workers) command_ = c.options.worker_command;
+  // Only a back end that is not thread-safe needs them: a suite without Ipopt profiles starts none.
+  const auto& run = c.spec.studies.solver_profiles;
+  const bool any_ipopt = std::any_of(run.begin(), run.end(), [&](const std::string& name) {
+    const SolverProfile* p = c.spec.find_solver_profile(name);
+    return (p != nullptr ? p->settings.backend : kDefaultOcpBackend) == OcpBackend::kIpopt;
+  });
+  if (use_workers && any_ipopt) command_ = c.options.worker_command;
 }
 
 bool SolveDispatch::in_worker(const Scenario& s) const {
@@ -77,7 +78,7 @@ std::optional<json> SolveDispatch::call(const Scenario& s, json job, double time
   }
   const bool sends_terminal = trained != nullptr && !w->trainings.contains(s.training_id);
   if (sends_terminal) job["terminal"] = terminal_json(s, *trained);
-  std::optional<std::string> answer = w->call(dump(job), timeout_s);
+  std::optional<std::string> answer = w->call(message_text(job), timeout_s);
   if (!answer) {
     failure = w->failure();
     count_crash(s, failure);

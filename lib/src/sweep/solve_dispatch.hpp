@@ -38,7 +38,7 @@ class ThreadSolvers {
   OcpSolver& for_scenario(const Scenario& s);
 
  private:
-  tbb::enumerable_thread_specific<std::map<std::string, std::unique_ptr<OcpSolver>>> solvers_;
+  tbb::enumerable_thread_specific<ProfileSolvers> solvers_;
 };
 
 class SolveDispatch {

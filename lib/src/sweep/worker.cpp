@@ -51,11 +51,7 @@ class WorkerState {
     return it->second;
   }
 
-  OcpSolver& solver(const Scenario& s) {
-    auto& slot = solvers_[s.solver_profile];
-    if (!slot) slot = make_ocp_solver(s.solver);
-    return *slot;
-  }
+  OcpSolver& solver(const Scenario& s) { return solvers_.for_scenario(s); }
 
   static std::shared_ptr<const TerminalCost> restore(const json& terminal, const Problem& p) {
     const std::string strategy = terminal.at("strategy").get<std::string>();
@@ -66,19 +62,8 @@ class WorkerState {
 
   std::map<std::size_t, Problem> problems_;
   std::map<std::string, std::shared_ptr<const TerminalCost>> costs_;
-  std::map<std::string, std::unique_ptr<OcpSolver>> solvers_;
+  detail::ProfileSolvers solvers_;
 };
-
-bool send_line(const std::string& text) {
-  const std::string line = text + '\n';
-  for (std::size_t sent = 0; sent < line.size();) {
-    const ssize_t n = ::send(kSocket, line.data() + sent, line.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    sent += static_cast<std::size_t>(n);
-  }
-  return true;
-}
 
 // The sweep's end of the socket closes when the sweep exits, however it exits (also by SIGKILL):
 // then this process ends at once, even in the middle of a closed loop, so that it never outlives it.
@@ -118,7 +103,7 @@ int run_sweep_worker() {
     } catch (const std::exception& e) {
       answer = {{"error", e.what()}};
     }
-    if (!send_line(answer.dump(-1, ' ', false, json::error_handler_t::replace))) return 0;
+    if (!detail::send_line(kSocket, detail::message_text(answer))) return 0;
   }
 }
 

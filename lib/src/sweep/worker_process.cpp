@@ -16,6 +16,7 @@
 #include <cstring>
 #include <thread>
 
+#include "sweep/worker_protocol.hpp"
 #include "tcbench/error.hpp"
 
 extern char** environ;
@@ -116,15 +117,9 @@ void WorkerProcess::reap(const std::string& how) {
 
 std::optional<std::string> WorkerProcess::call(const std::string& request, double timeout_s) {
   if (!alive()) return std::nullopt;
-  std::string line = request + '\n';
-  for (std::size_t sent = 0; sent < line.size();) {
-    const ssize_t n = ::send(fd_, line.data() + sent, line.size() - sent, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {  // the worker is gone
-      reap("");
-      return std::nullopt;
-    }
-    sent += static_cast<std::size_t>(n);
+  if (!send_line(fd_, request)) {  // the worker is gone
+    reap("");
+    return std::nullopt;
   }
   using Clock = std::chrono::steady_clock;
   const bool limited = std::isfinite(timeout_s);

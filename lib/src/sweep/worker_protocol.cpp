@@ -1,5 +1,8 @@
 #include "sweep/worker_protocol.hpp"
 
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <cmath>
 #include <limits>
 
@@ -163,6 +166,21 @@ ReferenceResult reference_from_json(const json& j) {
   r.wall_time_s = number_from(j.at("wall_time_s"));
   r.terminal_state_norm = number_from(j.at("terminal_state_norm"));
   return r;
+}
+
+std::string message_text(const json& message) {
+  return message.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+bool send_line(int fd, const std::string& text) {
+  const std::string line = text + '\n';
+  for (std::size_t sent = 0; sent < line.size();) {
+    const ssize_t n = ::send(fd, line.data() + sent, line.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    sent += static_cast<std::size_t>(n);
+  }
+  return true;
 }
 
 json terminal_json(const Scenario& s, const TrainedTerminal& trained) {

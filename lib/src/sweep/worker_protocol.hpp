@@ -25,6 +25,12 @@ ReferenceResult reference_from_json(const nlohmann::json& j);
 /// without a codec, the strategy and options to train it with (once per worker).
 nlohmann::json terminal_json(const Scenario& s, const TrainedTerminal& trained);
 
+/// A message as one line of JSON (text that is not UTF-8, e.g. in an error message, is replaced).
+std::string message_text(const nlohmann::json& message);
+
+/// Writes `text` and a line feed to the socket `fd` (without SIGPIPE); false when the other end is gone.
+bool send_line(int fd, const std::string& text);
+
 /// The job kinds.
 inline constexpr const char* kScenarioJob = "scenario";    ///< answer: {"row": [fields]}
 inline constexpr const char* kReferenceJob = "reference";  ///< answer: {"reference": {...}}
