@@ -29,3 +29,7 @@ foreach(source ${TCBENCH_TEST_SOURCES})
   add_dependencies(${name} tcbench example_tcbench faulty_tcbench)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+# The repository's shell scripts (the README's test command among them) must not fail by chance.
+add_test(NAME scripts.early_exit_pipelines
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/early_exit_pipelines.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.early_exit_pipelines PROPERTIES LABELS unit)

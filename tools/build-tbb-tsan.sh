@@ -39,8 +39,9 @@ apt_options=(-o "Dir::Etc::SourceList=$root/apt/sources.list" -o "Dir::Etc::Sour
              -o "Dir::State::Lists=$root/apt/lists" -o "APT::Sandbox::User=root")
 apt-get "${apt_options[@]}" update -qq
 (cd "$root/src" && apt-get "${apt_options[@]}" source -qq "onetbb=$version" > /dev/null)
-source_dir=$(find "$root/src" -mindepth 1 -maxdepth 1 -type d -name 'onetbb-*' | head -n 1)
-[[ -n $source_dir ]] || { echo "tools/build-tbb-tsan.sh: no onetbb source unpacked in $root/src" >&2; exit 1; }
+source_dirs=("$root"/src/onetbb-*/)
+source_dir=${source_dirs[0]%/}
+[[ -d $source_dir ]] || { echo "tools/build-tbb-tsan.sh: no onetbb source unpacked in $root/src" >&2; exit 1; }
 
 # Only libtbb: no tbbmalloc (TBB then allocates with malloc, which TSan intercepts), no tbbbind
 # (hwloc), no tests or examples.

@@ -43,6 +43,10 @@ grep -q '^## System `pendulum`' "$report" || fail "report.md has no section for 
 grep -q 'scaled-lqr' "$report" || fail "report.md does not list strategy scaled-lqr"
 grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/certificates.csv" || fail "certificates.csv has no pendulum/scaled-lqr row"
 grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/horizons.csv" || fail "horizons.csv has no pendulum/scaled-lqr row"
-"$work/build/my-tcbench" list | grep -q '^  pendulum ' || fail "my-tcbench list does not list pendulum"
-if "$prefix/bin/tcbench" list | grep -q -e pendulum -e scaled-lqr; then fail "the stock tcbench lists the example's additions"; fi
+# Captured first, then matched: under pipefail `list | grep -q` fails at random when grep exits at its
+# first match before `list` has written everything (SIGPIPE, status 141).
+user_list=$("$work/build/my-tcbench" list)
+stock_list=$("$prefix/bin/tcbench" list)
+grep -q '^  pendulum ' <<<"$user_list" || fail "my-tcbench list does not list pendulum"
+if grep -q -e pendulum -e scaled-lqr <<<"$stock_list"; then fail "the stock tcbench lists the example's additions"; fi
 echo "example OK: pendulum and scaled-lqr in report.md, certificates.csv and horizons.csv"
