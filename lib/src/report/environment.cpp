@@ -145,6 +145,22 @@ void read_strings(const nlohmann::json& j, const char* key, std::vector<std::str
   out = it->get<std::vector<std::string>>();
 }
 
+// "cpu_limits": [{"name": ..., "cpus": ..., "detail": ...}, ...]
+void read_cpu_limits(const nlohmann::json& j, std::vector<CpuLimit>& out) {
+  const auto it = j.find("cpu_limits");
+  if (it == j.end()) return;
+  if (!it->is_array()) throw Error("'cpu_limits' must be an array of objects");
+  out.clear();
+  for (const auto& e : *it) {
+    if (!e.is_object()) throw Error("'cpu_limits' must be an array of objects");
+    CpuLimit l;
+    read_string(e, "name", l.name);
+    read_int(e, "cpus", l.cpus);
+    read_string(e, "detail", l.detail);
+    out.push_back(std::move(l));
+  }
+}
+
 Environment parse_environment(const nlohmann::json& j) {
   if (!j.is_object()) throw Error("an environment manifest must be a JSON object");
   Environment e;
@@ -166,6 +182,8 @@ Environment parse_environment(const nlohmann::json& j) {
   read_string(j, "os_release", e.os_release);
   read_int(j, "threads", e.threads);
   read_int(j, "worker_processes", e.worker_processes);
+  read_string(j, "jobs_chosen_by", e.jobs_chosen_by);
+  read_cpu_limits(j, e.cpu_limits);
   read_string(j, "timing_mode", e.timing_mode);
   read_strings(j, "backends", e.backends);
   read_string(j, "allocation", e.allocation);
@@ -242,6 +260,16 @@ Environment collect_environment(int threads, std::string timing_mode, const Envi
   return e;
 }
 
+namespace {
+
+nlohmann::json cpu_limits_json(const std::vector<CpuLimit>& limits) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& l : limits) out.push_back({{"name", l.name}, {"cpus", l.cpus}, {"detail", l.detail}});
+  return out;
+}
+
+}  // namespace
+
 void to_json(nlohmann::json& j, const Environment& e) {
   j = nlohmann::json{
       {"git_commit", e.git_commit},
@@ -262,6 +290,8 @@ void to_json(nlohmann::json& j, const Environment& e) {
       {"os_release", e.os_release},
       {"threads", e.threads},
       {"worker_processes", e.worker_processes},
+      {"jobs_chosen_by", e.jobs_chosen_by},
+      {"cpu_limits", cpu_limits_json(e.cpu_limits)},
       {"timing_mode", e.timing_mode},
       {"backends", e.backends},
       {"allocation", e.allocation},

@@ -72,7 +72,10 @@ MarkdownTable environment_table(const Environment& e) {
   std::string os = text_or_na(e.os);
   if (!e.os_release.empty()) os += " (" + markdown_escape(e.os_release) + ")";
   t.add_row({"OS", os});
-  t.add_row({"threads", fmt::format("{}", e.threads)});
+  // Why this many: a Slurm task, a container's quota or taskset may allow fewer than the hardware.
+  t.add_row({"threads", e.jobs_chosen_by.empty()
+                            ? fmt::format("{}", e.threads)
+                            : fmt::format("{} ({})", e.threads, markdown_escape(e.jobs_chosen_by))});
   if (e.worker_processes > 0) t.add_row({"worker processes", fmt::format("{}", e.worker_processes)});
   t.add_row({"timing mode", code_or_na(e.timing_mode)});
   if (!e.backends.empty()) {

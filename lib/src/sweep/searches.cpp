@@ -10,18 +10,18 @@ namespace tcbench {
 
 LoopOutcome outcome_of(const ResultRecord& row) { return {row.converged, row.cost_ratio}; }
 
-namespace {
-
-std::string group_key(const Scenario& s) {
+std::string search_group_key(const Scenario& s) {
   return fmt::format("search|{}|{}|{}|{}", s.system_label, s.terminal_label, s.solver_profile, s.x0_index);
 }
+
+namespace {
 
 // The first scenario of each group (system, terminal, profile, x0), in expansion order.
 std::vector<const Scenario*> group_bases(const std::vector<Scenario>& all) {
   std::vector<const Scenario*> bases;
   std::map<std::string, bool> seen;
   for (const auto& s : all) {
-    if (seen.emplace(group_key(s), true).second) bases.push_back(&s);
+    if (seen.emplace(search_group_key(s), true).second) bases.push_back(&s);
   }
   return bases;
 }
@@ -50,7 +50,7 @@ std::vector<SearchGroup> plan_searches(const SuiteSpec& spec, const std::vector<
   const SearchRange range{study.n_min, study.n_max, study.verify};
   std::vector<SearchGroup> groups;
   for (const Scenario* base : group_bases(all)) {
-    SearchGroup g{group_key(*base), {}};
+    SearchGroup g{search_group_key(*base), {}};
     g.tasks.push_back({base, SearchGoal{}, range, std::nullopt});
     if (study.cost_ratio_within) {
       g.tasks.push_back({base,
@@ -69,15 +69,6 @@ std::vector<SearchGroup> plan_searches(const SuiteSpec& spec, const std::vector<
     groups.push_back(std::move(g));
   }
   return groups;
-}
-
-std::vector<const SearchGroup*> shard_searches(const std::vector<SearchGroup>& groups, int index, int count) {
-  std::vector<const SearchGroup*> out;
-  for (const auto& g : groups) {
-    if (fnv1a64(g.key) % static_cast<std::uint64_t>(count) == static_cast<std::uint64_t>(index))
-      out.push_back(&g);
-  }
-  return out;
 }
 
 std::optional<SearchGoal> resolved_goal(const SearchTask& task, const KnownOutcomes& known) {

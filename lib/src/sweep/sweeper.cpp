@@ -1,6 +1,7 @@
 #include "tcbench/sweep/sweeper.hpp"
 
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
-#include <thread>
 
 #include "sweep/executor.hpp"
 #include "sweep/output_directory.hpp"
@@ -21,6 +21,7 @@
 #include "tcbench/stopwatch.hpp"
 #include "tcbench/sweep/minimal_horizons.hpp"
 #include "tcbench/sweep/searches.hpp"
+#include "tcbench/sweep/shard_plan.hpp"
 #include "tcbench/systems/catalog.hpp"
 
 namespace tcbench {
@@ -156,6 +157,8 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
                                         EnvironmentOptions{c.options.source_dir, c.options.build_type});
   env.backends = profile_backends(c.spec);
   env.worker_processes = summary.worker_processes;
+  env.jobs_chosen_by = summary.jobs_chosen_by;
+  env.cpu_limits = summary.cpu_limits;
   write_environment_file((c.dir / "environment.json").string(), env);
 }
 
@@ -166,18 +169,6 @@ KnownOutcomes known_outcomes(const std::vector<ResultRecord>& rows) {
 }
 
 }  // namespace
-
-std::vector<Scenario> select_shard(const std::vector<Scenario>& scenarios, int index, int count) {
-  if (count < 1 || index < 0 || index >= count) {
-    throw Error(fmt::format("shard {}/{} is not valid (need 1 <= K <= N)", index + 1, count));
-  }
-  std::vector<Scenario> out;
-  for (const auto& s : scenarios) {
-    if (fnv1a64(s.id) % static_cast<std::uint64_t>(count) == static_cast<std::uint64_t>(index))
-      out.push_back(s);
-  }
-  return out;
-}
 
 SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, const SweepOptions& options,
                        SweepObserver* observer) {
@@ -191,10 +182,10 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
     throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
                             results_path));
   }
-  const std::vector<Scenario> shard = select_shard(all, options.shard_index, options.shard_count);
   const std::vector<SearchGroup> searches = plan_searches(spec, all);
-  const std::vector<const SearchGroup*> my_searches =
-      shard_searches(searches, options.shard_index, options.shard_count);
+  const ShardPlan plan(all, searches, options.shard_count);
+  const std::vector<Scenario> shard = plan.scenarios(options.shard_index);
+  const std::vector<const SearchGroup*> my_searches = plan.searches(options.shard_index);
   const detail::RowOrder order(all, !searches.empty());
   summary.in_shard = shard.size();
   const std::vector<ResultRecord> done_rows =
@@ -215,13 +206,23 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   }
   summary.skipped = shard.size() - todo.size();
 
+  const UsableCpus cpus = usable_cpus();
+  summary.cpu_limits = cpus.limits;
+  summary.threads = options.timing ? 1 : (options.jobs > 0 ? options.jobs : cpus.count);
+  summary.jobs_chosen_by =
+      options.timing ? "timing mode" : (options.jobs > 0 ? "requested" : cpus.chosen_by());
+  summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
+  // Every TBB thread of the sweep, training's too, within that count: TBB's own default follows the
+  // affinity mask but not a cgroup quota or Slurm's grant, and an arena larger than TBB's limit makes
+  // it print a warning on stderr. Timing mode solves on one thread but trains on every usable CPU.
+  const tbb::global_control parallelism(
+      tbb::global_control::max_allowed_parallelism,
+      static_cast<std::size_t>(options.timing ? cpus.count : summary.threads));
+
   for (const auto& sys : spec.systems) c.problems.push_back(make_problem(sys.name, sys.resolved_params));
   const detail::Trainings trainings =
       detail::train_all(all_needed(shard, my_searches), c.problems, options.stop, observer);
 
-  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  summary.threads = options.timing ? 1 : (options.jobs > 0 ? options.jobs : hw);
-  summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
   if (observer) observer->on_start(todo.size(), summary.skipped, my_searches.size());
   tbb::task_arena arena(summary.threads);
   // Timing mode measures solves one at a time in this process; otherwise Ipopt solves in workers.

@@ -20,7 +20,7 @@
 ///     std::thread::hardware_concurrency(); os: uname() "SYSNAME RELEASE MACHINE"; os_release:
 ///     PRETTY_NAME of /etc/os-release.
 ///   * threads, timing_mode: as given by the caller (the sweeper's thread count and timing mode);
-///     worker_processes: set by the sweeper after collection.
+///     worker_processes, jobs_chosen_by, cpu_limits: set by the sweeper after collection.
 ///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
 ///   * allocation: allocation_settings() (tcbench/allocation_settings.hpp), what this process applied.
 
@@ -28,6 +28,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "tcbench/usable_cpus.hpp"
 
 namespace tcbench {
 
@@ -50,7 +52,14 @@ struct Environment {
   std::string os_release;    ///< e.g. "Debian GNU/Linux 12 (bookworm)"
   int threads = 0;           ///< worker threads of the run
   int worker_processes = 0;  ///< worker processes that solved its Ipopt scenarios (0: none, older runs)
-  std::string timing_mode;   ///< the sweeper's timing mode (free text, echoed in the report)
+  /// How `threads` was chosen: "requested" (SweepOptions::jobs, `--jobs`), "timing mode", or the name
+  /// of the CPU limit that set the default (usable_cpus.hpp, e.g. "SLURM_CPUS_PER_TASK"); empty in
+  /// manifests of older runs.
+  std::string jobs_chosen_by;
+  /// The CPU limits this process found (usable_cpus.hpp), the hardware count first; empty in
+  /// manifests of older runs.
+  std::vector<CpuLimit> cpu_limits;
+  std::string timing_mode;  ///< the sweeper's timing mode (free text, echoed in the report)
   /// The OCP back ends ("ipopt", "riccati") of the run's solver profiles, in the profiles' order, each
   /// once; empty in manifests of older runs.
   std::vector<std::string> backends;

@@ -38,7 +38,7 @@ struct SearchTask {
 
 /// The searches of one group, run in this order by one task (they share the group's closed loops).
 struct SearchGroup {
-  std::string key;  ///< canonical text of the group: what a shard selects by
+  std::string key;  ///< search_group_key of its scenarios: what a shard selects by (sweep/shard_plan.hpp)
   std::vector<SearchTask> tasks;
 };
 
@@ -46,8 +46,8 @@ struct SearchGroup {
 /// tcbench::Error when a horizon match names a reference scenario the expansion lacks.
 std::vector<SearchGroup> plan_searches(const SuiteSpec& spec, const std::vector<Scenario>& all);
 
-/// The groups of shard `index` of `count` (by the hash of the group's key).
-std::vector<const SearchGroup*> shard_searches(const std::vector<SearchGroup>& groups, int index, int count);
+/// The key of the search group `s` belongs to: (system, terminal, solver profile, initial state).
+std::string search_group_key(const Scenario& s);
 
 /// The goal of a task once its reference's outcome is known (kMatchesReference takes the reference's
 /// cost ratio); nothing when the reference did not converge: there is nothing to match.

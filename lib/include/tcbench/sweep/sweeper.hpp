@@ -20,13 +20,16 @@
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/minimal_horizons.hpp"
+#include "tcbench/usable_cpus.hpp"
 
 namespace tcbench {
 
 struct SweepOptions {
   std::string out_dir;
-  int jobs = 0;  ///< scenarios solved at once (threads, or worker processes); 0 = all hardware threads
-  /// Deterministic slice K/N (0-based index here): scenarios with fnv1a64(id) % count == index.
+  /// Scenarios solved at once (threads, or worker processes); 0 = the CPUs this process may use
+  /// (usable_cpus.hpp: affinity mask, cgroup quota, SLURM_CPUS_PER_TASK, the smallest of them).
+  int jobs = 0;
+  /// Deterministic slice K/N (0-based index here) of the suite's work, cut by sweep/shard_plan.hpp.
   int shard_index = 0;
   int shard_count = 1;
   bool resume = false;
@@ -87,8 +90,11 @@ struct SweepSummary {
   /// is the sweep's serial fraction (training, set-up, files), the part more jobs cannot shorten.
   double solving_s = 0.0;
   int threads = 1;
-  int worker_processes = 0;  ///< at most this many worker processes solved Ipopt scenarios (0: none)
-  std::string timing_mode;   ///< "parallel-throughput" or "serial-timing"
+  /// "requested" (SweepOptions::jobs), "timing mode", or the CPU limit that set the default.
+  std::string jobs_chosen_by;
+  std::vector<CpuLimit> cpu_limits;  ///< what usable_cpus() found
+  int worker_processes = 0;          ///< at most this many worker processes solved Ipopt scenarios (0: none)
+  std::string timing_mode;           ///< "parallel-throughput" or "serial-timing"
   /// DIR stays locked against other tcbench processes while this summary (or a copy) lives, so that
   /// the caller writes the report under the same lock.
   std::shared_ptr<const DirectoryLock> lock;
@@ -101,8 +107,5 @@ struct SweepSummary {
 /// (nothing is touched then).
 SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& scenarios,
                        const SweepOptions& options, SweepObserver* observer = nullptr);
-
-/// Selects the scenarios of shard `index` of `count`.
-std::vector<Scenario> select_shard(const std::vector<Scenario>& scenarios, int index, int count);
 
 }  // namespace tcbench
