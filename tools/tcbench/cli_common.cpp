@@ -42,6 +42,21 @@ OcpBackend parse_backend_flag(const std::string& name) {
                                best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
 }
 
+// --backend (run, slurm): every solver profile of the suite on that back end, so that one suite file serves
+// the cross-check of the back ends (docs/benchmarking.md) without a copy per back end. Scenario ids hash only
+// a non-default back end, so `--backend ipopt` leaves an Ipopt suite's ids as they are. A profile setting
+// the other back end cannot use (an Ipopt-only key away from its default) is a usage error naming it.
+void override_backend(SuiteSpec& spec, const std::string& flag) {
+  const OcpBackend backend = parse_backend_flag(flag);
+  for (auto& p : spec.solver_profiles) {
+    p.settings.backend = backend;
+    if (auto problem = p.settings.validate()) {
+      throw UsageError(fmt::format("--backend {}: solver profile '{}' ({}): {}", flag, p.name,
+                                   p.location.to_string(), *problem));
+    }
+  }
+}
+
 StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag) {
   StrategyOptions out;
   for (const auto& item : items) {

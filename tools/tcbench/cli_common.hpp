@@ -11,6 +11,7 @@
 #include "tcbench/linalg.hpp"
 #include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/problem.hpp"
+#include "tcbench/suite/suite.hpp"
 #include "tcbench/systems/catalog.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -32,6 +33,10 @@ Vector parse_vector(const std::string& text, const std::string& flag);
 /// The back end named by `--backend` (ipopt, riccati); throws UsageError naming the flag, the valid names
 /// and the closest one.
 OcpBackend parse_backend_flag(const std::string& name);
+
+/// `--backend FLAG` of run and slurm: every solver profile of `spec` on that back end; throws
+/// UsageError naming a profile whose settings the back end cannot take.
+void override_backend(SuiteSpec& spec, const std::string& flag);
 
 /// Parses repeated "key=value" into strategy options.
 StrategyOptions parse_key_values(const std::vector<std::string>& items, const std::string& flag);
@@ -65,5 +70,6 @@ Runner add_train_command(CLI::App& app);
 Runner add_run_command(CLI::App& app);
 Runner add_merge_command(CLI::App& app);
 Runner add_compare_command(CLI::App& app);
+Runner add_slurm_command(CLI::App& app);
 
 }  // namespace tcbench::cli

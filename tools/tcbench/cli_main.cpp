@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
       {"list", add_list_command(app)},       {"simulate", add_simulate_command(app)},
       {"horizon", add_horizon_command(app)}, {"train", add_train_command(app)},
       {"run", add_run_command(app)},         {"merge", add_merge_command(app)},
-      {"compare", add_compare_command(app)},
+      {"compare", add_compare_command(app)}, {"slurm", add_slurm_command(app)},
   };
 
   try {

@@ -132,21 +132,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k - 1, n};
 }
 
-// --backend: every solver profile of the suite on that back end, so that one suite file serves the
-// cross-check of the back ends (docs/benchmarking.md) without a copy per back end. Scenario ids hash only
-// a non-default back end, so `--backend ipopt` leaves an Ipopt suite's ids as they are. A profile setting
-// the other back end cannot use (an Ipopt-only key away from its default) is a usage error naming it.
-void override_backend(SuiteSpec& spec, const std::string& flag) {
-  const OcpBackend backend = parse_backend_flag(flag);
-  for (auto& p : spec.solver_profiles) {
-    p.settings.backend = backend;
-    if (auto problem = p.settings.validate()) {
-      throw UsageError(fmt::format("--backend {}: solver profile '{}' ({}): {}", flag, p.name,
-                                   p.location.to_string(), *problem));
-    }
-  }
-}
-
 int run_suite(const RunArgs& a) {
   if (a.jobs < 0) throw UsageError(fmt::format("--jobs must be >= 0, got {}", a.jobs));
   if (a.timing_repeats < 1)
@@ -239,7 +224,8 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output directory (default reports/<suite name>/)");
   cmd->add_option(
       "--jobs,-j", a->jobs,
-      "Scenarios solved at once (default: all cores); Ipopt's in worker processes, others in threads");
+      "Scenarios solved at once (default: the CPUs this process may use: affinity mask, cgroup quota, "
+      "SLURM_CPUS_PER_TASK); Ipopt's in worker processes, others in threads");
   cmd->add_option("--shard", a->shard, "Run only the deterministic slice K/N");
   cmd->add_flag("--resume", a->resume, "Skip scenarios already in DIR/results.csv");
   cmd->add_flag("--timing", a->timing, "Timing mode: one solver thread, repeated runs");
