@@ -32,7 +32,7 @@ References::References(const std::vector<const Scenario*>& needing, const SweepC
   });
 }
 
-const ReferenceResult& References::of(const Scenario& s) const { return refs_[index_.at(reference_key(s))]; }
+const ReferenceAnswer& References::of(const Scenario& s) const { return refs_[index_.at(reference_key(s))]; }
 
 std::optional<LoopOutcome> OutcomeStore::find_or_claim(const std::string& id) {
   std::unique_lock lock(mutex_);
@@ -61,11 +61,17 @@ KnownOutcomes OutcomeStore::snapshot() const {
 ResultRecord Executor::row(const Scenario& s) {
   const Training& t = trainings_.of(s);
   if (!t.trained) return error_record(s, "training failed: " + t.error, 0.0);
+  const ReferenceAnswer& reference = refs_.of(s);
+  if (reference.lost) {  // no V_inf to compare with: the row is the reference's failure
+    ResultRecord r = error_record(s, "reference V_inf not computed: " + reference.why, 0.0);
+    r.status = *reference.lost;
+    return r;
+  }
   const ReportSpec& report = c_.spec.report;
   const bool keeps_trajectory =
       c_.options.write_trajectories &&
       (report.all_trajectory_files || report.shows(s.system_label, s.terminal_label, s.horizon, s.x0_index));
-  return solves_.row(s, *t.trained, refs_.of(s),
+  return solves_.row(s, *t.trained, reference.result,
                      keeps_trajectory ? c_.dir / "trajectories" / (s.id + ".csv") : std::filesystem::path());
 }
 

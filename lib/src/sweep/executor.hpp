@@ -54,11 +54,11 @@ class References {
  public:
   References(const std::vector<const Scenario*>& needing, const SweepContext& c, tbb::task_arena& arena,
              SolveDispatch& solves);
-  [[nodiscard]] const ReferenceResult& of(const Scenario& s) const;
+  [[nodiscard]] const ReferenceAnswer& of(const Scenario& s) const;
 
  private:
   std::map<std::string, std::size_t> index_;
-  std::vector<ReferenceResult> refs_;
+  std::vector<ReferenceAnswer> refs_;
 };
 
 struct LoopCounts {

@@ -102,18 +102,29 @@ void SolveDispatch::count_crash(const Scenario& s, const std::string& failure) {
   }
 }
 
-ReferenceResult SolveDispatch::reference(const Scenario& s) {
+ReferenceAnswer SolveDispatch::reference(const Scenario& s) {
   const SolvingTime timed(solving_ns_);
+  // Not computed is not a result: kInternalError would look like Ipopt's own status of that name.
+  const auto lost = [](ScenarioStatus status, std::string why) {
+    return ReferenceAnswer{ReferenceResult{0.0, SolveStatus::kInternalError, 0, 0.0, 0.0}, status,
+                           std::move(why)};
+  };
   if (!in_worker(s)) {
-    return infinite_horizon_cost(c_.problems[s.system_index], solvers_.for_scenario(s), s.x0, s.reference);
+    try {
+      return {infinite_horizon_cost(c_.problems[s.system_index], solvers_.for_scenario(s), s.x0, s.reference),
+              std::nullopt,
+              {}};
+    } catch (const std::exception& e) {  // a task boundary, as for a closed loop (scenario_row)
+      return lost(ScenarioStatus::kError, e.what());
+    }
   }
   std::string failure;
   const auto answer = call(s, {{"job", kReferenceJob}, {"scenario", scenario_json(s)}},
                            std::numeric_limits<double>::infinity(), failure, nullptr);
-  // A reference that could not be computed is one no cost ratio can use (the rows say v_inf_status).
-  if (!answer || !answer->contains("reference"))
-    return ReferenceResult{0.0, SolveStatus::kInternalError, 0, 0.0, 0.0};
-  return reference_from_json(answer->at("reference"));
+  if (!answer) return lost(ScenarioStatus::kCrashed, failure);
+  if (const auto it = answer->find("error"); it != answer->end())
+    return lost(ScenarioStatus::kError, it->get<std::string>());
+  return {reference_from_json(answer->at("reference")), std::nullopt, {}};
 }
 
 ResultRecord SolveDispatch::row(const Scenario& s, const TrainedTerminal& trained,

@@ -41,13 +41,24 @@ class ThreadSolvers {
   tbb::enumerable_thread_specific<ProfileSolvers> solvers_;
 };
 
+// V_inf of a scenario's initial state, or why there is none to use. A solver status is a result (a
+// V_inf that no ratio can use: the rows say v_inf_status); a worker that crashed while it solved it,
+// or a solve that raised, is not: then `lost` is that status (`crashed`, `error`) and `why` says how,
+// and the rows that need it become rows of that status (no closed loop runs), which the exit status
+// counts and --resume runs again.
+struct ReferenceAnswer {
+  ReferenceResult result;
+  std::optional<ScenarioStatus> lost;
+  std::string why;
+};
+
 class SolveDispatch {
  public:
   /// Worker processes when `use_workers` and the context's options give a worker command.
   SolveDispatch(SweepContext& c, bool use_workers);
 
   /// V_inf of the scenario's initial state.
-  ReferenceResult reference(const Scenario& s);
+  ReferenceAnswer reference(const Scenario& s);
   /// The scenario's row, its trajectory written to `trajectory_file` first unless that is empty.
   /// Throws IoError when a file cannot be written (the sweep stops; a failed loop is a row).
   ResultRecord row(const Scenario& s, const TrainedTerminal& trained, const ReferenceResult& reference,
