@@ -102,6 +102,26 @@ std::size_t saved_rows(const std::string& path) noexcept {
   }
 }
 
+void remove_rows(const std::string& path, const std::set<std::string>& ids) {
+  const auto text = read_file_text(path);
+  if (!text) throw Error(fmt::format("{}: cannot read file", path));
+  const CsvTable t = read_csv_string(*text, path);
+  const std::size_t id = t.require_column(kScenarioIdColumn);
+  // Cut the text itself rather than write the parsed fields again: what stays is the very bytes.
+  std::vector<std::size_t> line_start{0};  // offset of line L (1-based) at line_start[L - 1]
+  for (std::size_t i = 0; i < text->size(); ++i) {
+    if ((*text)[i] == '\n') line_start.push_back(i + 1);
+  }
+  const auto row_start = [&](std::size_t r) {
+    return r < t.rows.size() ? line_start[t.row_lines[r] - 1] : text->size();
+  };
+  std::string kept = text->substr(0, row_start(0));  // the header (and a byte-order mark)
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (!ids.contains(t.rows[r][id])) kept.append(*text, row_start(r), row_start(r + 1) - row_start(r));
+  }
+  replace_file_text(path, kept);
+}
+
 void sort_results(const std::string& path, const RowOrder& order) {
   CsvTable t = read_csv_file(path);
   const std::vector<ResultRecord> rows = read_result_records(t);

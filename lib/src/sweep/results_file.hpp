@@ -1,6 +1,7 @@
 #pragma once
 // results.csv of an output directory while a sweep writes it: appended row by row from any thread,
-// each row on disk before the next one starts; the ids already there for --resume; the final order.
+// each row on disk before the next one starts; the ids already there for --resume, and the rows it
+// removes to run them again; the final order.
 
 #include <cstdio>
 #include <mutex>
@@ -45,6 +46,11 @@ std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vec
 /// How many finished rows `path` holds on disk (complete lines after the header; 0 when it is missing
 /// or unreadable): what a sweep stopped by a failing disk has saved for --resume.
 std::size_t saved_rows(const std::string& path) noexcept;
+
+/// Rewrites `path` without the rows whose scenario id is in `ids`, every other line byte for byte as
+/// it was, in one rename (replace_file_text): whenever the process dies, `path` is either the old file
+/// or the new one. Throws tcbench::IoError when it cannot be written (`path` is then untouched).
+void remove_rows(const std::string& path, const std::set<std::string>& ids);
 
 /// Rewrites `path` with its rows in the order of `order`, unknown rows last in file order.
 void sort_results(const std::string& path, const RowOrder& order);

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "sweep/executor.hpp"
+#include "sweep/failed_rows.hpp"
 #include "sweep/output_directory.hpp"
 #include "sweep/results_file.hpp"
 #include "sweep/row_order.hpp"
@@ -188,10 +189,14 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   const std::vector<const SearchGroup*> my_searches = plan.searches(options.shard_index);
   const detail::RowOrder order(all, !searches.empty());
   summary.in_shard = shard.size();
-  const std::vector<ResultRecord> done_rows =
-      options.resume ? detail::resumable_rows(results_path, results_header(c.max_nx), order,
-                                              summary.dropped_partial_rows)
-                     : std::vector<ResultRecord>{};
+  std::vector<ResultRecord> done_rows = options.resume
+                                            ? detail::resumable_rows(results_path, results_header(c.max_nx),
+                                                                     order, summary.dropped_partial_rows)
+                                            : std::vector<ResultRecord>{};
+  const detail::RunRows run_rows(shard, my_searches);
+  // Before results.csv is opened for appending: the file it appends to is the one without them.
+  if (options.resume && options.rerun_failed)
+    summary.rerun = detail::remove_failed_rows(results_path, run_rows, done_rows);
   // Opened before the (possibly long) training, so that an unwritable DIR fails at once.
   c.results = std::make_unique<detail::ResultsFile>(results_path, results_header(c.max_nx));
   out_dir.keep();
@@ -245,6 +250,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   summary.stopped_because = c.abort_reason;
   summary.search_groups = my_searches.size();
   summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo.size());
+  detail::count_result_rows(done_rows, run_rows, summary);
 
   write_side_files(c, trainings, summary);
   if (!summary.interrupted) detail::sort_results(results_path, order);

@@ -51,6 +51,14 @@ inline constexpr std::array kScenarioStatuses = {
     ScenarioStatus::kTimeLimit,    ScenarioStatus::kError,        ScenarioStatus::kCrashed,
 };
 
+/// Whether a row of this status holds a result: every closed-loop status does, a numerical failure
+/// included (`not_converged`, `stopped`, ...); `error` and `crashed` do not (the scenario did not run
+/// to an outcome). `tcbench run` exits 3 while its results hold such rows, and `--resume` runs them
+/// again.
+[[nodiscard]] constexpr bool has_result(ScenarioStatus status) {
+  return status != ScenarioStatus::kError && status != ScenarioStatus::kCrashed;
+}
+
 /// The closed-loop statuses by their own names (closed_loop.hpp), and "error".
 std::string_view to_string(ScenarioStatus status);
 std::optional<ScenarioStatus> parse_scenario_status(std::string_view text);

@@ -6,7 +6,10 @@
 ///
 /// Guarantees: every finished scenario's row is flushed to results.csv before the next one starts
 /// on that thread; a stop request (e.g. SIGINT) lets in-flight scenarios finish and starts no new
-/// ones; `resume` skips every scenario whose id is already in results.csv. Results do not depend on
+/// ones; `resume` skips every scenario whose id is already in results.csv, except the run's rows
+/// without a result (`error`, `crashed`), which it removes first and runs again (`rerun_failed`;
+/// sweep/failed_rows.hpp says which rows a run answers for and how the removal is safe from a kill at
+/// any moment: every other row stays byte for byte). Results do not depend on
 /// the number of threads (timing columns aside): each scenario owns its solver history, and the
 /// final results.csv is rewritten in expansion order once the sweep completes.
 
@@ -33,6 +36,10 @@ struct SweepOptions {
   int shard_index = 0;
   int shard_count = 1;
   bool resume = false;
+  /// With `resume`: the `error` and `crashed` rows of this run are removed from results.csv before
+  /// anything runs and run again (a search replays without them, as if never run). False: they stay
+  /// as finished rows (`tcbench run --keep-failed`).
+  bool rerun_failed = true;
   /// Timing mode: one worker thread, every closed loop repeated `timing_repeats` times and the
   /// per-scenario median solve times taken over the repeats (results are identical across repeats).
   bool timing = false;
@@ -78,6 +85,14 @@ struct SweepSummary {
   std::size_t errors = 0;         ///< rows with status "error" among those run now
   std::size_t crashed = 0;        ///< rows with status "crashed" (a worker process died) among those
   std::size_t search_groups = 0;  ///< minimal-horizon search groups of this shard
+  /// `error` and `crashed` rows of an earlier run that `resume` removed from results.csv to run again.
+  std::size_t rerun = 0;
+  /// The rows this run answers for in results.csv once it ends (its shard's grid scenarios and its
+  /// searches' closed loops, run now or kept by `resume`), and those of them without a result:
+  /// `tcbench run` exits 3 when error_rows + crashed_rows > 0.
+  std::size_t result_rows = 0;
+  std::size_t error_rows = 0;
+  std::size_t crashed_rows = 0;
   /// 1 when --resume found a last row cut off by a crash (no final line feed) and dropped it.
   std::size_t dropped_partial_rows = 0;
   bool interrupted = false;
