@@ -219,6 +219,7 @@ TEST_F(BadInput, BadFlags) {
       {"run good.toml --out out -q --shard 3/2", "--shard: expected K/N with 1 <= K <= N, got '3/2'"},
       {"run good.toml --out out -q --shard half", "--shard: expected K/N with 1 <= K <= N, got 'half'"},
       {"run good.toml --out out -q --timing-repeats 0", "--timing-repeats must be >= 1, got 0"},
+      {"run good.toml --out out -q --keep-failed", "--keep-failed requires --resume"},
       {"run good.toml --out out -q --frobnicate", "The following argument was not expected: --frobnicate"},
       {"run", "suite is required"},
       {"merge nosuchdir", "--out is required"},

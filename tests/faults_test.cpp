@@ -1,8 +1,8 @@
 // Numerical faults injected into real sweeps through the tcbench binary (docs/robustness.md,
 // "Numerical faults"): a state at the model's singularity, iteration and CPU-time limits (on both OCP
 // back ends), a per-scenario time limit, training that does not converge and training that fails. Each
-// becomes a documented status in its rows, the sweep goes on and finishes with status 0, and the report
-// counts and lists the rows.
+// becomes a documented status in its rows, the sweep goes on and finishes with status 0 (3 for the
+// training that fails: its `error` rows hold no result), and the report counts and lists the rows.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -36,15 +36,16 @@ class Faults : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
-  // Runs the suite text (with `flags` for tcbench run); returns results.csv keyed by (terminal,
-  // solver_profile, x0_index).
-  Rows sweep(const std::string& suite, const std::string& flags = "") {
+  // Runs the suite text (with `flags` for tcbench run), expecting exit status `exit_status`; returns
+  // results.csv keyed by (terminal, solver_profile, x0_index).
+  Rows sweep(const std::string& suite, const std::string& flags = "", int exit_status = 0) {
     std::ofstream(root_ / "suite.toml") << suite;
     fs::remove_all(root_ / "out");  // each sweep starts afresh (a test may run several)
     const auto r = run_command(tcbench_binary() + " run " + (root_ / "suite.toml").string() +
                                    " -q --jobs 2 --out " + (root_ / "out").string() + flags,
                                true);
-    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(r.exit_code, exit_status) << r.out;
+    last_output_ = r.out;
     const CsvTable t = read_csv_file((root_ / "out" / "results.csv").string());
     Rows rows;
     for (const auto& row : t.rows) {
@@ -62,6 +63,7 @@ class Faults : public ::testing::Test {
   }
 
   fs::path root_;
+  std::string last_output_;  ///< what the last sweep printed (stdout and stderr)
 };
 
 // x0 index 0 sits exactly at the orbital model's singularity r = 0 (x1 = -1, admitted by x_max = 1.5):
@@ -191,8 +193,13 @@ name = "lqr"
 
 [horizons]
 list = [5]
-)");
+)",
+                    "", /*exit_status=*/3);
   ASSERT_EQ(rows.size(), 4u);
+  // The row of the training that threw has no result: the exit status says so, and the last line.
+  EXPECT_NE(last_output_.find("tcbench: 1 of 4 scenarios did not run to a result: 1 error, 0 crashed"),
+            std::string::npos)
+      << last_output_;
   // Value (or policy) iteration stopped by max_iterations: the loops run with the cost it reached, and the
   // certificate says the tolerance was not reached.
   EXPECT_EQ((rows[{"avi-one-iteration", "default", "0"}]["status"]), "not_converged");

@@ -66,7 +66,8 @@ options = { fault = "exit" }
   const auto r =
       run_command(faulty_binary() + " run " + file + " --jobs 2 --no-trajectories --out " + (tmp / "out"),
                   /*merge_stderr=*/true);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  // Finished, but two scenarios have no result: status 3 (tests/exit_status_test.cpp has the rest).
+  ASSERT_EQ(r.exit_code, 3) << r.out;
   EXPECT_NE(r.out.find("2 crashed"), std::string::npos) << r.out;
   const auto got = rows(tmp / "out");
   ASSERT_EQ(got.size(), 3u);
@@ -108,7 +109,7 @@ TEST(WorkerCrash, AHungWorkerIsKilledPastTheTimeLimit) {
                                     "[[0.2, 0, 0, 0]]", "scenario_time_limit = 0.5\n"));
   const auto r = run_command(
       faulty_binary() + " run " + file + " -q --jobs 1 --no-trajectories --out " + (tmp / "out"), true);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 3) << r.out;
   const auto got = rows(tmp / "out");
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got.at("faulty#0").first, "crashed");

@@ -85,6 +85,14 @@ void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
   cmd.add_option("--param", args.system_parameters, "System parameter key=value (repeatable)");
 }
 
+std::string no_result_line(std::size_t errors, std::size_t crashed, std::size_t rows, const std::string& dir,
+                           const std::string& hint) {
+  return fmt::format(
+      "tcbench: {} of {} scenarios did not run to a result: {} error, {} crashed (see {}/results.csv, status "
+      "and message); {}",
+      errors + crashed, rows, errors, crashed, dir, hint);
+}
+
 nlohmann::json json_number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }

@@ -23,9 +23,19 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
+// Exit statuses (README "Command line", docs/robustness.md "Exit status").
+inline constexpr int kExitOk = 0;       ///< every scenario ran to a result (a numerical failure is one)
+inline constexpr int kExitFailure = 1;  ///< I/O failure, or a sweep stopped by crashes in a row
+inline constexpr int kExitUsage = 2;    ///< usage or input error: nothing was run
+/// `run` and `merge`: done, but results.csv holds rows without a result (status `error` or `crashed`).
+inline constexpr int kExitScenariosFailed = 3;
+inline constexpr int kExitInterrupted = 130;  ///< `run` stopped by SIGINT or SIGTERM (once)
+
+/// The last line on stderr of a `run` or `merge` whose results hold `errors` + `crashed` rows without a
+/// result among `rows`: "tcbench: 2 of 60 scenarios did not run to a result: 1 error, 1 crashed (see
+/// DIR/results.csv, status and message); HINT".
+std::string no_result_line(std::size_t errors, std::size_t crashed, std::size_t rows, const std::string& dir,
+                           const std::string& hint);
 
 /// Parses "a,b,c" into a vector; throws UsageError naming `flag` on a malformed or non-finite entry.
 Vector parse_vector(const std::string& text, const std::string& flag);

@@ -1,7 +1,9 @@
-// tcbench merge DIR... --out DIR: joins shard outputs and rebuilds the report.
+// tcbench merge DIR... --out DIR: joins shard outputs and rebuilds the report; exits 3 when the merged
+// results hold rows without a result (error, crashed), as `run` does.
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "tcbench/io/results_schema.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/merge.hpp"
 
@@ -22,7 +24,18 @@ Runner add_merge_command(CLI::App& app) {
     const ReportResult r = write_report(a->out, ReportOptions{});
     fmt::print(stderr, "merged {} rows ({} identical duplicates) into {}\n", s.rows, s.duplicates,
                r.report_path);
-    return kExitOk;
+    // As for `run`: the merged results say whether every scenario ran to a result (exit status 3 if not).
+    std::size_t errors = 0, crashed = 0;
+    for (const auto& [status, n] : r.status_counts) {
+      if (status == to_string(ScenarioStatus::kError)) errors = n;
+      if (status == to_string(ScenarioStatus::kCrashed)) crashed = n;
+    }
+    if (errors + crashed == 0) return kExitOk;
+    fmt::print(
+        stderr, "{}\n",
+        no_result_line(errors, crashed, r.scenarios, a->out,
+                       "rerun them with tcbench run --resume in their shard's directory, then merge again"));
+    return kExitScenariosFailed;
   };
 }
 

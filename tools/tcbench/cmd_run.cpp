@@ -1,5 +1,6 @@
 // tcbench run SUITE: the sweep. Validates the suite before any work, runs it with progress on stderr,
-// stops cleanly on SIGINT/SIGTERM (finished rows are kept; --resume continues), writes the report.
+// stops cleanly on SIGINT/SIGTERM (finished rows are kept; --resume continues), writes the report, and
+// exits 3 when rows without a result (error, crashed) remain, which --resume runs again.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -47,6 +48,7 @@ struct RunArgs {
   int jobs = 0;
   std::string shard;
   bool resume = false;
+  bool keep_failed = false;
   bool timing = false;
   int timing_repeats = 3;
   bool quiet = false;
@@ -132,6 +134,42 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k - 1, n};
 }
 
+// The closing lines on stderr and the exit status (docs/robustness.md, "Exit status"). The count of
+// rows without a result is the last line, printed with --quiet too: what a CI log shows at its end.
+int finish(const SweepSummary& s, const ReportResult& report, bool quiet, const std::string& out_dir,
+           const std::string& resume_hint) {
+  if (!s.stopped_because.empty()) {
+    fmt::print(stderr,
+               "tcbench: stopped: {}; {} finished scenarios are saved in {}/results.csv\n"
+               "resume with: {}\n",
+               s.stopped_because, s.run, out_dir, resume_hint);
+    return kExitFailure;
+  }
+  if (s.interrupted) {
+    fmt::print(stderr,
+               "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"
+               "resume with: {}\n",
+               s.run, s.in_shard - s.skipped, out_dir, resume_hint);
+    return kExitInterrupted;
+  }
+  if (!quiet) {
+    fmt::print(
+        stderr,
+        "{} scenarios run ({} skipped{}), {} converged, {} errors{}, {:.1f} s on {} {} ({}); {:.1f} s of "
+        "solving, {:.2f} jobs busy on average\n",
+        s.run, s.skipped, s.rerun > 0 ? fmt::format(", {} rerun after an error or a crash", s.rerun) : "",
+        s.converged, s.errors, s.crashed > 0 ? fmt::format(", {} crashed", s.crashed) : "", s.wall_s,
+        s.threads, s.worker_processes > 0 ? "worker processes" : "threads", s.timing_mode, s.solving_s,
+        s.wall_s > 0 ? s.solving_s / s.wall_s : 0.0);
+    fmt::print(stderr, "report: {}\n", report.report_path);
+  }
+  if (s.error_rows + s.crashed_rows == 0) return kExitOk;
+  fmt::print(stderr, "{}\n",
+             no_result_line(s.error_rows, s.crashed_rows, s.result_rows, out_dir,
+                            "rerun them with: " + resume_hint));
+  return kExitScenariosFailed;
+}
+
 int run_suite(const RunArgs& a) {
   if (a.jobs < 0) throw UsageError(fmt::format("--jobs must be >= 0, got {}", a.jobs));
   if (a.timing_repeats < 1)
@@ -149,6 +187,7 @@ int run_suite(const RunArgs& a) {
   o.shard_index = shard_index;
   o.shard_count = shard_count;
   o.resume = a.resume;
+  o.rerun_failed = !a.keep_failed;
   o.timing = a.timing;
   o.timing_repeats = a.timing_repeats;
   o.write_trajectories = !a.no_trajectories;
@@ -188,31 +227,7 @@ int run_suite(const RunArgs& a) {
 
   const ReportResult report = saving_rows_on_failure(
       o.out_dir, resume_hint, [&] { return write_report(o.out_dir, ReportOptions{}); });
-  if (!s.stopped_because.empty()) {
-    fmt::print(stderr,
-               "tcbench: stopped: {}; {} finished scenarios are saved in {}/results.csv\n"
-               "resume with: {}\n",
-               s.stopped_because, s.run, o.out_dir, resume_hint);
-    return kExitFailure;
-  }
-  if (s.interrupted) {
-    fmt::print(stderr,
-               "interrupted: {} of {} scenarios of this run finished and are saved in {}/results.csv\n"
-               "resume with: {}\n",
-               s.run, s.in_shard - s.skipped, o.out_dir, resume_hint);
-    return 130;
-  }
-  if (!a.quiet) {
-    fmt::print(
-        stderr,
-        "{} scenarios run ({} skipped), {} converged, {} errors{}, {:.1f} s on {} {} ({}); {:.1f} s of "
-        "solving, {:.2f} jobs busy on average\n",
-        s.run, s.skipped, s.converged, s.errors, s.crashed > 0 ? fmt::format(", {} crashed", s.crashed) : "",
-        s.wall_s, s.threads, s.worker_processes > 0 ? "worker processes" : "threads", s.timing_mode,
-        s.solving_s, s.wall_s > 0 ? s.solving_s / s.wall_s : 0.0);
-    fmt::print(stderr, "report: {}\n", report.report_path);
-  }
-  return kExitOk;
+  return finish(s, report, a.quiet, o.out_dir, resume_hint);
 }
 
 }  // namespace
@@ -227,7 +242,10 @@ Runner add_run_command(CLI::App& app) {
       "Scenarios solved at once (default: the CPUs this process may use: affinity mask, cgroup quota, "
       "SLURM_CPUS_PER_TASK); Ipopt's in worker processes, others in threads");
   cmd->add_option("--shard", a->shard, "Run only the deterministic slice K/N");
-  cmd->add_flag("--resume", a->resume, "Skip scenarios already in DIR/results.csv");
+  cmd->add_flag("--resume", a->resume,
+                "Skip scenarios already in DIR/results.csv; its error and crashed rows run again");
+  cmd->add_flag("--keep-failed", a->keep_failed, "With --resume: keep error and crashed rows as they are")
+      ->needs("--resume");
   cmd->add_flag("--timing", a->timing, "Timing mode: one solver thread, repeated runs");
   cmd->add_option("--timing-repeats", a->timing_repeats, "Repeats per scenario in timing mode")
       ->capture_default_str();
@@ -235,6 +253,10 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Run a grid larger than the suite's max_scenarios");
   cmd->add_flag("--no-trajectories", a->no_trajectories, "Do not write trajectories/<id>.csv");
   cmd->add_option("--backend", a->backend, "Run every solver profile on this OCP back end: ipopt or riccati");
+  cmd->footer(
+      "Exit status: 0 every scenario ran to a result (not_converged, stopped, ... are results); 1 I/O "
+      "failure, or stopped by crashed workers in a row; 2 usage or input error; 3 done, but error or "
+      "crashed rows remain (the last line counts them; --resume runs them again); 130 interrupted.");
   return [a] { return run_suite(*a); };
 }
 
