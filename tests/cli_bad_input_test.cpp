@@ -286,7 +286,9 @@ TEST_F(BadInput, EveryVerbRefusesBadFlags) {
       {"compare /dev/null /dev/null", "/dev/null:1: empty file: no header row"},
       {"frobnicate",
        "unknown command 'frobnicate' (commands: list, simulate, horizon, train, run, merge, "
-       "compare)"},
+       "compare, slurm)"},
+      {"slurm", "suite is required"},
+      {"slurm suites/quick.toml --shards 0", "--shards must be >= 1, got 0"},
       {"simulat --system orbital", "unknown command 'simulat' (did you mean 'simulate'?)"},
   };
   for (const auto& [args, message] : cases) {
