@@ -1,6 +1,6 @@
 // The lock of an output directory (tcbench/io/directory_lock.hpp): a second holder is refused with
 // the first one's pid, the refusal changes nothing, and the lock dies with its holder, SIGKILL
-// included.
+// included; readers (`tcbench merge` on its inputs) share it and keep writers out.
 #include "tcbench/io/directory_lock.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -21,9 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // The message of the DirectoryInUse that locking `dir` throws, nothing when it succeeds.
-std::optional<std::string> refusal(const std::string& dir) {
+std::optional<std::string> refusal(const std::string& dir, LockMode mode = LockMode::kExclusive) {
   try {
-    const DirectoryLock lock(dir);
+    const DirectoryLock lock(dir, mode);
     return std::nullopt;
   } catch (const DirectoryInUse& e) {
     return std::string(e.what());
@@ -86,6 +87,48 @@ TEST(DirectoryLock, ReleasedWhenTheHolderIsKilled) {
   // No handler ran, so the file is still there; the lock is not.
   EXPECT_TRUE(fs::exists(dir / DirectoryLock::kFileName));
   EXPECT_FALSE(refusal(dir / ""));
+}
+
+TEST(DirectoryLock, ReadersShareItAndKeepWritersOutUntilTheLastHasGone) {
+  const test::TempDir dir("tcbench-lock");
+  const std::string d = dir / "";
+  const std::string lock_file = dir / DirectoryLock::kFileName;
+  auto first = std::make_unique<DirectoryLock>(d, LockMode::kShared);
+  // The first reader says who it is; a second one leaves that alone.
+  const auto holder = read_file_text(lock_file);
+  ASSERT_TRUE(holder);
+  EXPECT_NE(holder->find("pid " + std::to_string(::getpid()) + ", started "), std::string::npos) << *holder;
+  auto second = std::make_unique<DirectoryLock>(d, LockMode::kShared);
+  EXPECT_EQ(read_file_text(lock_file), holder);
+
+  const auto refused = refusal(d);
+  ASSERT_TRUE(refused);
+  EXPECT_NE(refused->find("(pid " + std::to_string(::getpid()) + ", "), std::string::npos) << *refused;
+  first.reset();
+  EXPECT_TRUE(fs::exists(lock_file)) << "the second reader still holds it";
+  EXPECT_TRUE(refusal(d));
+  second.reset();
+  EXPECT_FALSE(fs::exists(lock_file));
+  EXPECT_FALSE(refusal(d));
+}
+
+TEST(DirectoryLock, AWriterKeepsReadersOut) {
+  const test::TempDir dir("tcbench-lock");
+  const std::string d = dir / "";
+  {
+    const DirectoryLock writer(d);
+    const auto refused = refusal(d, LockMode::kShared);
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->rfind(d + " is in use by another tcbench (pid " + std::to_string(::getpid()), 0), 0u)
+        << *refused;
+    try {
+      const DirectoryLock reader(d, LockMode::kShared);
+      FAIL() << "a reader got in";
+    } catch (const DirectoryInUse& e) {
+      EXPECT_EQ(e.holder().rfind("pid " + std::to_string(::getpid()) + ", started ", 0), 0u) << e.holder();
+    }
+  }
+  EXPECT_FALSE(refusal(d, LockMode::kShared));
 }
 
 TEST(DirectoryLock, ADirectoryThatCannotHoldTheFileIsAnIoError) {

@@ -9,6 +9,9 @@
 /// O_CLOEXEC, so programs the holder starts (gnuplot, worker processes) do not keep it. It holds the
 /// holder's pid, start time and command line, for the refusal message only; the holder removes it
 /// when it is done (a killed holder leaves it behind, harmless: nothing reads it but the lock).
+///
+/// `tcbench merge` reads its input directories under a shared lock (LockMode::kShared): any number of
+/// readers at once, but no writer while they read, and no reader while a `run` writes.
 
 #include <string>
 
@@ -21,6 +24,17 @@ namespace tcbench {
 class DirectoryInUse : public Error {
  public:
   DirectoryInUse(const std::string& dir, const std::string& holder);
+
+  /// "pid P, started T, `CMD`" as the holder wrote it (empty when it had not yet).
+  [[nodiscard]] const std::string& holder() const { return holder_; }
+
+ private:
+  std::string holder_;
+};
+
+enum class LockMode {
+  kExclusive,  ///< to write the directory: nobody else holds it
+  kShared,     ///< to read it: only other readers hold it
 };
 
 class DirectoryLock {
@@ -30,15 +44,18 @@ class DirectoryLock {
 
   /// Locks the existing directory `dir` without waiting. Throws DirectoryInUse when another process
   /// holds it (creating, changing or removing nothing in `dir`), IoError when the lock file cannot be
-  /// created or locked (e.g. a read-only directory).
-  explicit DirectoryLock(const std::string& dir);
-  /// Removes the lock file and releases the lock.
+  /// created or locked (e.g. a read-only directory). A shared lock on a directory where the lock file
+  /// can be neither created nor opened (read-only, no lock file) holds nothing: no tcbench can write
+  /// there either.
+  explicit DirectoryLock(const std::string& dir, LockMode mode = LockMode::kExclusive);
+  /// Removes the lock file (a shared holder only when no other holds it) and releases the lock.
   ~DirectoryLock();
   DirectoryLock(const DirectoryLock&) = delete;
   DirectoryLock& operator=(const DirectoryLock&) = delete;
 
  private:
   std::string path_;
+  LockMode mode_;
   int fd_ = -1;
 };
 
