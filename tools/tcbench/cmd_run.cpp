@@ -196,6 +196,7 @@ int run_suite(const RunArgs& a) {
   o.build_type = TCBENCH_BUILD_TYPE;
   o.suite_text = read_file_text(a.suite).value_or(std::string());  // parsed above, so readable
   o.worker_command = self_worker_command();
+  if (!a.backend.empty()) o.backend = std::string(to_string(parse_backend_flag(a.backend)));
   // The copy stays verbatim (the report echoes it); what --backend changed is said in its first line.
   if (!a.backend.empty()) {
     o.suite_text =

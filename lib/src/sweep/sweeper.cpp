@@ -15,6 +15,7 @@
 #include "sweep/output_directory.hpp"
 #include "sweep/results_file.hpp"
 #include "sweep/row_order.hpp"
+#include "sweep/run_record.hpp"
 #include "sweep/side_files.hpp"
 #include "sweep/training.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -205,6 +206,8 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   if (options.write_trajectories) fs::create_directories(c.dir / "trajectories", ec);
   detail::OutcomeStore store(known_outcomes(done_rows));
   const KnownOutcomes done = store.snapshot();
+  // Until the run ends, its record says so (a killed run leaves it saying "running").
+  detail::write_run_record(c.dir, spec, all, searches, options, done, "running");
   std::vector<const Scenario*> todo;
   for (const auto& s : shard) {
     if (!done.contains(s.id)) todo.push_back(&s);
@@ -255,6 +258,10 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   write_side_files(c, trainings, summary);
   if (!summary.interrupted) detail::sort_results(results_path, order);
   write_horizons_csv(c.dir.string(), &spec, all);
+  // Last, so that "complete" means every file of the shard is written.
+  const bool ended = !summary.interrupted && summary.stopped_because.empty();
+  detail::write_run_record(c.dir, spec, all, searches, options, store.snapshot(),
+                           ended ? "complete" : "interrupted");
   summary.wall_s = watch.wall_s();
   return summary;
 }

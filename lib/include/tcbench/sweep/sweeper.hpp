@@ -52,6 +52,10 @@ struct SweepOptions {
   std::string build_type;
   /// Text of the suite file, copied to DIR/suite.toml.
   std::string suite_text;
+  /// The back end `tcbench run --backend` moved every solver profile of `spec` to (empty: none), for
+  /// DIR/shard.json (tcbench/sweep/shard_record.hpp): the suite copy expands to the run's scenarios
+  /// only with it.
+  std::string backend;
   /// How to start a worker process (sweep/worker.hpp: self_worker_command() for a program whose main
   /// answers kSweepWorkerFlag). Given, the scenarios of the Ipopt back end (whose MUMPS is not
   /// thread-safe) are solved in `jobs` worker processes, one scenario at a time each (except in timing
