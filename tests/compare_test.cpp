@@ -1,15 +1,18 @@
 // tcbench compare: the benchmark JSON reader, the verdict logic, the settings file, the results.csv
-// comparison, and the CLI's exit codes on the committed fixtures (tests/fixtures/compare).
+// comparison, the comparison of two output directories, and the CLI's exit codes on the committed
+// fixtures (tests/fixtures/compare).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "compare/benchmark_comparison.hpp"
 #include "compare/benchmark_file.hpp"
 #include "compare/compare_settings.hpp"
+#include "compare/directory_comparison.hpp"
 #include "compare/results_comparison.hpp"
 #include "stats/mann_whitney.hpp"
 #include "stats/sign_test.hpp"
@@ -424,6 +427,84 @@ int compare_exit(const std::string& base, const std::string& candidate, const st
   return test::run_command(test::tcbench_binary() + " compare " + kFixtures + base + " " + kFixtures +
                            candidate + " " + flags)
       .exit_code;
+}
+
+// Two output directories of hand-written tables: `files` maps FILE to its text in both, `changed` FILE to
+// its text in the candidate only (empty text: the file is absent there).
+DirectoryComparison compare_dirs(const std::map<std::string, std::string>& files,
+                                 const std::map<std::string, std::string>& changed) {
+  const test::TempDir dir("tcbench-compare-dirs");
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  for (const auto& [name, text] : files) {
+    std::ofstream(dir / ("a/" + name)) << text;
+    const auto c = changed.find(name);
+    if (c == changed.end() || !c->second.empty())
+      std::ofstream(dir / ("b/" + name)) << (c == changed.end() ? text : c->second);
+  }
+  CompareSettings exact;
+  exact.rtol = exact.atol = 0.0;
+  return compare_directories(dir / "a", dir / "b", exact);
+}
+
+const std::map<std::string, std::string> kOutput = {
+    {"results.csv", "scenario_id,status,closed_loop_cost,scenario_wall_s\na1,converged,1.5,0.2\n"},
+    {"horizons.csv",
+     "system,terminal,solver_profile,x0_index,goal,method,min_horizon\norbital,lqr,default,0,converges,grid,"
+     "5\n"},
+    {"certificates.csv",
+     "system,terminal,strategy,gamma,horizon_a,error,offline_time_s\norbital,lqr,lqr,2.5,,,0.01\n"},
+};
+
+TEST(DirectoryComparison, EqualDirectoriesAgreeWhateverTheirTimings) {
+  EXPECT_EQ(compare_dirs(kOutput, {}).difference_count(), 0u);
+  const auto c = compare_dirs(
+      kOutput,
+      {{"results.csv", "scenario_id,status,closed_loop_cost,scenario_wall_s\na1,converged,1.5,900\n"},
+       {"certificates.csv",
+        "system,terminal,strategy,gamma,horizon_a,error,offline_time_s\norbital,lqr,lqr,2.5,,,77\n"}});
+  EXPECT_EQ(c.difference_count(), 0u);
+  EXPECT_EQ(c.tables.size(), 2u);
+}
+
+TEST(DirectoryComparison, ACertificateColumnOneFileLacksIsEmptyThere) {
+  // A shard that trained nothing with horizon_a has no such column.
+  const std::string without =
+      "system,terminal,strategy,gamma,error,offline_time_s\norbital,lqr,lqr,2.5,,0.01\n";
+  EXPECT_EQ(compare_dirs(kOutput, {{"certificates.csv", without}}).difference_count(), 0u);
+  // ... but a value where the other has none is a difference.
+  const auto c = compare_dirs(
+      kOutput,
+      {{"certificates.csv",
+        "system,terminal,strategy,gamma,horizon_a,error,offline_time_s\norbital,lqr,lqr,2.5,7,,0.01\n"}});
+  ASSERT_EQ(c.difference_count(), 1u);
+  EXPECT_EQ(c.tables[1].differences[0].column, "horizon_a");
+  EXPECT_EQ(c.tables[1].differences[0].scenario_id, "orbital/lqr");
+}
+
+TEST(DirectoryComparison, ChangedValuesMissingRowsColumnsAndFilesAreDifferences) {
+  const auto value = compare_dirs(kOutput, {{"horizons.csv",
+                                             "system,terminal,solver_profile,x0_index,goal,method,min_"
+                                             "horizon\norbital,lqr,default,0,converges,grid,6\n"}});
+  ASSERT_EQ(value.difference_count(), 1u);
+  EXPECT_EQ(value.tables[0].differences[0].column, "min_horizon");
+  EXPECT_EQ(value.tables[0].differences[0].base_value, "5");
+  EXPECT_EQ(value.tables[0].differences[0].new_value, "6");
+  const auto column = compare_dirs(
+      kOutput,
+      {{"horizons.csv",
+        "system,terminal,solver_profile,x0_index,goal,method\norbital,lqr,default,0,converges,grid\n"}});
+  EXPECT_EQ(column.difference_count(), 1u);
+  const auto row = compare_dirs(
+      kOutput, {{"horizons.csv", "system,terminal,solver_profile,x0_index,goal,method,min_horizon\n"}});
+  EXPECT_EQ(row.difference_count(), 1u);
+  const auto file = compare_dirs(kOutput, {{"certificates.csv", ""}});
+  ASSERT_EQ(file.difference_count(), 1u);
+  EXPECT_EQ(file.tables[1].differences[0].base_value, "(file)");
+  const auto result = compare_dirs(
+      kOutput,
+      {{"results.csv", "scenario_id,status,closed_loop_cost,scenario_wall_s\na1,converged,1.5000001,0.2\n"}});
+  EXPECT_EQ(result.difference_count(), 1u) << "exact: the tolerance is the caller's";
 }
 
 TEST(CompareCli, ExitCodesOnFixtures) {

@@ -31,25 +31,6 @@ std::set<std::string> backends_of(const CsvTable& t) {
   return out;
 }
 
-// Each row under its pairing key: the scenario id, or the columns that name a scenario apart from its
-// back end.
-std::map<std::string, std::size_t> rows_by_key(const CsvTable& t,
-                                               const std::vector<std::string>& key_columns) {
-  std::vector<std::size_t> at;
-  for (const auto& name : key_columns) at.push_back(t.require_column(name));
-  std::map<std::string, std::size_t> out;
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    std::string key;
-    for (std::size_t i = 0; i < at.size(); ++i) key += (i > 0 ? "/" : "") + t.rows[r][at[i]];
-    const auto [it, inserted] = out.emplace(key, r);
-    if (!inserted) {
-      throw Error(fmt::format("{}: {} '{}' appears twice (also at {})", t.location(r),
-                              fmt::join(key_columns, "/"), key, t.location(it->second)));
-    }
-  }
-  return out;
-}
-
 TimingDelta compare_timing(const std::string& column, const std::vector<double>& base_values,
                            const std::vector<double>& new_values, const CompareSettings& settings) {
   TimingDelta d;
@@ -81,6 +62,23 @@ TimingDelta compare_timing(const std::string& column, const std::vector<double>&
 }
 
 }  // namespace
+
+std::map<std::string, std::size_t> rows_by_key(const CsvTable& t,
+                                               const std::vector<std::string>& key_columns) {
+  std::vector<std::size_t> at;
+  for (const auto& name : key_columns) at.push_back(t.require_column(name));
+  std::map<std::string, std::size_t> out;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    std::string key;
+    for (std::size_t i = 0; i < at.size(); ++i) key += (i > 0 ? "/" : "") + t.rows[r][at[i]];
+    const auto [it, inserted] = out.emplace(key, r);
+    if (!inserted) {
+      throw Error(fmt::format("{}: {} '{}' appears twice (also at {})", t.location(r),
+                              fmt::join(key_columns, "/"), key, t.location(it->second)));
+    }
+  }
+  return out;
+}
 
 bool fields_agree(const std::string& a, const std::string& b, double rtol, double atol) {
   if (a == b) return true;
@@ -181,6 +179,21 @@ ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidat
   return out;
 }
 
+std::string render_differences(const std::vector<ResultDifference>& differences, const std::string& key,
+                               std::size_t max_differences) {
+  MarkdownTable table({{key}, {"column"}, {"base"}, {"new"}, {"where"}});
+  for (std::size_t i = 0; i < differences.size() && i < max_differences; ++i) {
+    const auto& d = differences[i];
+    table.add_row({d.scenario_id.empty() ? "" : markdown_code(d.scenario_id),
+                   d.column.empty() ? "" : markdown_code(d.column), markdown_code(d.base_value),
+                   markdown_code(d.new_value), markdown_escape(d.where)});
+  }
+  std::string out = table.render();
+  if (differences.size() > max_differences)
+    out += fmt::format("\n... and {} more differences\n", differences.size() - max_differences);
+  return out;
+}
+
 std::string render_results_comparison(const ResultsComparison& comparison, const CompareSettings& settings,
                                       std::size_t max_differences) {
   const bool differ = !comparison.differences.empty();
@@ -201,20 +214,7 @@ std::string render_results_comparison(const ResultsComparison& comparison, const
         comparison.base_backends, comparison.new_backends, key, kIterationsColumn,
         comparison.statistics_differ, comparison.rows_compared);
   }
-  if (differ) {
-    MarkdownTable table({{key}, {"column"}, {"base"}, {"new"}, {"where"}});
-    for (std::size_t i = 0; i < comparison.differences.size() && i < max_differences; ++i) {
-      const auto& d = comparison.differences[i];
-      table.add_row({d.scenario_id.empty() ? "" : markdown_code(d.scenario_id),
-                     d.column.empty() ? "" : markdown_code(d.column), markdown_code(d.base_value),
-                     markdown_code(d.new_value), markdown_escape(d.where)});
-    }
-    out += table.render();
-    if (comparison.differences.size() > max_differences) {
-      out += fmt::format("\n... and {} more differences\n", comparison.differences.size() - max_differences);
-    }
-    out += "\n";
-  }
+  if (differ) out += render_differences(comparison.differences, key, max_differences) + "\n";
   MarkdownTable timing(
       numeric_columns({"timing column", "pairs", "median ratio", "p (sign test)", "threshold", "verdict"},
                       {"timing column", "verdict"}));

@@ -22,6 +22,7 @@
 /// the U test; `scenario_wall_s` is the column a user gates on, the others are reported alike.
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,19 @@ struct ResultsComparison {
 ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidate,
                                   const CompareSettings& settings);
 
+/// Each row of `t` under its pairing key, the fields of `key_columns` joined by '/'. Throws Error
+/// "SOURCE:LINE: a/b 'x/y' appears twice (also at SOURCE:LINE)" for a repeated key, and when a key
+/// column is missing.
+std::map<std::string, std::size_t> rows_by_key(const CsvTable& t,
+                                               const std::vector<std::string>& key_columns);
+
 /// Whether two fields agree under the tolerances (see the file comment).
 bool fields_agree(const std::string& a, const std::string& b, double rtol, double atol);
+
+/// Markdown table of the differences, one row each (at most `max_differences`, the rest counted);
+/// `key` heads the column of the pairing key.
+std::string render_differences(const std::vector<ResultDifference>& differences, const std::string& key,
+                               std::size_t max_differences);
 
 /// Markdown: a summary line, the differences (at most `max_differences` listed, the rest counted)
 /// and the timing table.

@@ -1,0 +1,145 @@
+#include "compare/directory_comparison.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "tcbench/error.hpp"
+#include "tcbench/io/csv.hpp"
+#include "tcbench/io/results_schema.hpp"
+
+namespace tcbench {
+namespace fs = std::filesystem;
+namespace {
+
+// The non-timing columns of either file, base's first; with `absent_is_empty` a column of one file
+// only is compared (empty in the other), else it is a difference and not compared.
+std::vector<std::string> compared_columns(const CsvTable& base, const CsvTable& candidate,
+                                          bool absent_is_empty, TableComparison& out) {
+  std::vector<std::string> names;
+  const auto consider = [&](const CsvTable& from, const CsvTable& other, bool from_base) {
+    for (const auto& name : from.header) {
+      if (is_timing_column(name) || std::find(names.begin(), names.end(), name) != names.end()) continue;
+      if (other.column(name) || absent_is_empty) {
+        names.push_back(name);
+      } else {
+        out.differences.push_back(
+            {"", name, from_base ? "(column)" : "", from_base ? "" : "(column)", from.source});
+      }
+    }
+  };
+  consider(base, candidate, true);
+  consider(candidate, base, false);
+  return names;
+}
+
+std::string field(const CsvTable& t, std::size_t row, const std::string& column) {
+  const auto c = t.column(column);
+  return c ? t.rows[row][*c] : std::string();
+}
+
+TableComparison compare_table(const CsvTable& base, const CsvTable& candidate,
+                              std::vector<std::string> key_columns, bool absent_is_empty,
+                              const CompareSettings& settings) {
+  TableComparison out;
+  out.key_columns = std::move(key_columns);
+  const auto base_rows = rows_by_key(base, out.key_columns),
+             new_rows = rows_by_key(candidate, out.key_columns);
+  const std::vector<std::string> columns = compared_columns(base, candidate, absent_is_empty, out);
+  out.columns_compared = columns.size();
+  for (const auto& [key, b] : base_rows) {
+    const auto it = new_rows.find(key);
+    if (it == new_rows.end()) {
+      out.differences.push_back({key, "", "(row)", "", base.location(b)});
+      continue;
+    }
+    ++out.rows_compared;
+    for (const auto& name : columns) {
+      const std::string x = field(base, b, name), y = field(candidate, it->second, name);
+      if (!fields_agree(x, y, settings.rtol, settings.atol))
+        out.differences.push_back(
+            {key, name, x, y, base.location(b) + " vs " + candidate.location(it->second)});
+    }
+  }
+  for (const auto& [key, n] : new_rows) {
+    if (!base_rows.contains(key)) out.differences.push_back({key, "", "", "(row)", candidate.location(n)});
+  }
+  return out;
+}
+
+// DIR/NAME when it exists.
+std::optional<CsvTable> table_in(const std::string& dir, const char* name) {
+  const fs::path path = fs::path(dir) / name;
+  if (!fs::exists(path)) return std::nullopt;
+  return read_csv_file(path.string());
+}
+
+TableComparison compare_side_file(const std::string& base, const std::string& candidate, const char* name,
+                                  std::vector<std::string> key_columns, bool absent_is_empty,
+                                  const CompareSettings& settings) {
+  const auto a = table_in(base, name), b = table_in(candidate, name);
+  TableComparison out;
+  if (a && b) out = compare_table(*a, *b, std::move(key_columns), absent_is_empty, settings);
+  out.file = name;
+  if (a.has_value() != b.has_value()) {
+    out.key_columns = std::move(key_columns);
+    out.differences.push_back(
+        {"", "", a ? "(file)" : "", b ? "(file)" : "", (fs::path(a ? base : candidate) / name).string()});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::size_t DirectoryComparison::difference_count() const {
+  std::size_t n = results.differences.size();
+  for (const auto& t : tables) n += t.differences.size();
+  return n;
+}
+
+DirectoryComparison compare_directories(const std::string& base, const std::string& candidate,
+                                        CompareSettings settings) {
+  settings.gate_timings = false;
+  for (const auto& dir : {base, candidate}) {
+    if (!fs::exists(fs::path(dir) / "results.csv")) throw Error(fmt::format("{}: no results.csv here", dir));
+  }
+  DirectoryComparison out;
+  out.results = compare_results(read_csv_file((fs::path(base) / "results.csv").string()),
+                                read_csv_file((fs::path(candidate) / "results.csv").string()), settings);
+  out.tables.push_back(compare_side_file(
+      base, candidate, "horizons.csv", {"system", "terminal", "solver_profile", "x0_index", "goal", "method"},
+      /*absent_is_empty=*/false, settings));
+  out.tables.push_back(compare_side_file(base, candidate, "certificates.csv", {"system", "terminal"},
+                                         /*absent_is_empty=*/true, settings));
+  return out;
+}
+
+std::string render_directory_comparison(const DirectoryComparison& c, const CompareSettings& settings,
+                                        std::size_t max_differences) {
+  CompareSettings shown = settings;
+  shown.gate_timings = false;
+  const std::size_t n = c.difference_count();
+  std::string out = fmt::format(
+      "**{}**: results.csv, horizons.csv and certificates.csv {} (rtol {:g}, atol {:g}; timing columns "
+      "aside)\n\n",
+      n == 0 ? "PASS" : "FAIL",
+      n == 0 ? std::string("agree") : fmt::format("differ in {} place{}", n, n == 1 ? "" : "s"),
+      settings.rtol, settings.atol);
+  out += "### results.csv\n\n" + render_results_comparison(c.results, shown, max_differences) + "\n";
+  for (const auto& t : c.tables) {
+    out += fmt::format("### {}\n\n**{}**: {} rows in both files, {} columns compared: {} difference{}\n\n",
+                       t.file, t.differences.empty() ? "PASS" : "FAIL", t.rows_compared, t.columns_compared,
+                       t.differences.size(), t.differences.size() == 1 ? "" : "s");
+    if (!t.differences.empty())
+      out += render_differences(t.differences, fmt::format("{}", fmt::join(t.key_columns, "/")),
+                                max_differences) +
+             "\n";
+  }
+  return out;
+}
+
+}  // namespace tcbench
