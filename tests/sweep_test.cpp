@@ -154,10 +154,12 @@ TEST_F(SweepTest, MergedShardsEqualTheUnshardedRun) {
   const std::string merged_report = report_without_timings(dir("merged"));
   EXPECT_EQ(merged_report, report_without_timings(dir("all")));
   EXPECT_NE(merged_report.find("A line only the notes file has."), std::string::npos);
-  // Merging a shard with itself is fine (identical duplicates); a conflicting duplicate is an error.
-  EXPECT_EQ(run_command(tcbench_binary() + " merge " + dir("s1") + " " + dir("s1") + " --out " + dir("m2"))
-                .exit_code,
-            0);
+  // A shard given twice is refused (tests/merge_test.cpp has the other checks of the inputs).
+  const auto twice = run_command(
+      tcbench_binary() + " merge " + dir("s1") + " " + dir("s1") + " " + dir("s2") + " --out " + dir("m2"),
+      true);
+  EXPECT_EQ(twice.exit_code, 2) << twice.out;
+  EXPECT_EQ(twice.out, "tcbench: shard 1 of 2 given twice: " + dir("s1") + " and " + dir("s1") + "\n");
 }
 
 TEST_F(SweepTest, InterruptedThenResumedEqualsUninterrupted) {

@@ -13,15 +13,19 @@ Runner add_merge_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
     std::string out;
+    bool allow_partial = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd =
       app.add_subcommand("merge", "Join the outputs of shards (tcbench run --shard K/N) into one report");
   cmd->add_option("inputs", a->inputs, "Shard output directories")->required();
   cmd->add_option("--out", a->out, "Merged output directory")->required();
+  cmd->add_flag("--allow-partial", a->allow_partial,
+                "Merge although shards are missing or incomplete (the report says what lacks)");
   return [a] {
-    const MergeSummary s = merge_outputs(a->inputs, a->out);
+    const MergeSummary s = merge_outputs(a->inputs, a->out, MergeOptions{a->allow_partial});
     const ReportResult r = write_report(a->out, ReportOptions{});
+    for (const auto& gap : s.gaps) fmt::print(stderr, "tcbench: partial merge: {}\n", gap);
     fmt::print(stderr, "merged {} rows ({} identical duplicates) into {}\n", s.rows, s.duplicates,
                r.report_path);
     // As for `run`: the merged results say whether every scenario ran to a result (exit status 3 if not).

@@ -55,7 +55,47 @@ std::string title_of(const ReportContext& c) {
   return title.empty() ? "sweep" : title;
 }
 
-// The head: title, description, the status table, the plot outcome and the notes.
+std::string search_groups_text(const ShardRecord& r, std::size_t groups) {
+  return r.suite_search_groups == 0 ? std::string() : fmt::format(" and {} search groups", groups);
+}
+
+// What part of the suite results.csv holds (shard.json): nothing for a whole suite that is complete.
+std::string coverage(const ReportContext& c) {
+  if (!c.in.shard) return {};
+  const ShardRecord& r = *c.in.shard;
+  const ShardProgress& p = r.progress;
+  const bool whole = r.shards.size() == static_cast<std::size_t>(r.shard_count);
+  if (whole && r.state == "complete") return {};
+  if (r.state == "partial") {
+    std::string out = fmt::format(
+        "**Partial merge** (`tcbench merge --allow-partial`) of {}: {} of the suite's {} scenarios{} are "
+        "here; every table and figure below covers only those. Missing:\n\n",
+        shards_text(r.shards, r.shard_count), p.scenarios_finished, r.suite_scenarios,
+        search_groups_text(r, r.suite_search_groups));
+    for (const auto& gap : r.gaps) out += "* " + markdown_escape(gap) + "\n";
+    return out + "\n";
+  }
+  std::string out;
+  if (!whole) {
+    out = fmt::format("This is {} of the suite: {} of its {} scenarios{} (`tcbench merge` joins the shards).",
+                      shards_text(r.shards, r.shard_count), p.scenarios_expected, r.suite_scenarios,
+                      search_groups_text(r, p.search_groups_expected));
+  }
+  if (r.state != "complete") {
+    const std::string groups = r.suite_search_groups == 0
+                                   ? std::string()
+                                   : fmt::format(" and {} of its {} search groups", p.search_groups_finished,
+                                                 p.search_groups_expected);
+    out += fmt::format(
+        "{}**Incomplete**: {} of the run's {} scenarios{} finished (the run is {}; `tcbench run "
+        "--resume` completes it).",
+        out.empty() ? "" : " ", p.scenarios_finished, p.scenarios_expected, groups, markdown_escape(r.state));
+  }
+  return out + "\n\n";
+}
+
+// The head: title, description, the status table, what part of the suite it holds, the plot outcome
+// and the notes.
 std::string head(const ReportContext& c, const ReportResult& result) {
   std::string out = fmt::format("# tcbench report: {}\n\n", markdown_escape(title_of(c)));
   if (c.in.suite && !c.in.suite->description.empty())
@@ -66,6 +106,7 @@ std::string head(const ReportContext& c, const ReportResult& result) {
   for (const auto& [s, n] : result.status_counts) status.add_row({markdown_code(s), fmt::format("{}", n)});
   status.add_row({"total", fmt::format("{}", result.scenarios)});
   out += status.render() + "\n";
+  out += coverage(c);
   out += plots_summary(c) + "\n";
   if (!c.notes.empty()) {
     out += "Notes:\n\n";

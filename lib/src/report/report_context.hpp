@@ -17,6 +17,7 @@
 #include "tcbench/report/plots.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/suite/suite.hpp"
+#include "tcbench/sweep/shard_record.hpp"
 
 namespace tcbench::detail {
 
@@ -50,6 +51,7 @@ struct ReportInputs {
   std::optional<CsvTable> quadratic_parts;
   std::optional<std::string> notes_text;
   std::optional<Environment> environment;
+  std::optional<ShardRecord> shard;  ///< shard.json: which shards of the suite results.csv holds
 
   /// Labels in suite order (empty without a suite).
   [[nodiscard]] std::vector<std::string> system_labels() const;

@@ -132,6 +132,13 @@ void load_report_inputs(ReportContext& c) {
   load_suite(c);
   load_tables(c);
   c.in.notes_text = read_file_text(c.dir / "notes.md");
+  if (fs::exists(c.dir / kShardRecordFile)) {
+    try {
+      c.in.shard = read_shard_record(c.dir.string());
+    } catch (const Error& e) {
+      c.note(e.what());  // the results are still what they are
+    }
+  }
   if (fs::exists(c.dir / "environment.json")) {
     c.in.environment = read_environment_file((c.dir / "environment.json").string());
   } else {
