@@ -71,6 +71,39 @@ TEST_F(CliTerminalFile, TheLoadedCostGivesTheClosedLoopOfTraining) {
   EXPECT_EQ(a.rows, b.rows);  // every state, input and stage cost as printed with round-trip precision
 }
 
+// The file names its system and parameters: --system and --param may be left out, and give the same
+// closed loop; a cost trained with other parameters brings them along.
+TEST_F(CliTerminalFile, TheFileGivesTheSystemAndItsParameters) {
+  constexpr const char* kLoop = " --x0 0.4,-0.4,0,0 --horizon 8 --steps 60 --json";
+  const auto with_system =
+      run_command(tcbench_binary() + " simulate" + kProblem + " --terminal-file " + cost_ + " --json");
+  const auto without = run_command(tcbench_binary() + " simulate" + kLoop + " --terminal-file " + cost_);
+  ASSERT_EQ(with_system.exit_code, 0) << with_system.out;
+  ASSERT_EQ(without.exit_code, 0) << without.out;
+  EXPECT_EQ(without_timings(nlohmann::json::parse(without.out)),
+            without_timings(nlohmann::json::parse(with_system.out)));
+
+  const std::string other = dir_ / "dt.json";
+  ASSERT_EQ(
+      run_command(tcbench_binary() + " train --system orbital --param dt=0.04" + kLqr + " --save " + other)
+          .exit_code,
+      0);
+  const auto given =
+      run_command(tcbench_binary() + " simulate --system orbital --param dt=0.04" + kLoop + kLqr);
+  const auto taken = run_command(tcbench_binary() + " simulate" + kLoop + " --terminal-file " + other);
+  ASSERT_EQ(given.exit_code, 0) << given.out;
+  ASSERT_EQ(taken.exit_code, 0) << taken.out;
+  EXPECT_EQ(without_timings(nlohmann::json::parse(taken.out)),
+            without_timings(nlohmann::json::parse(given.out)));
+  // A --param given must agree with the file, as --system must.
+  const auto disagreeing =
+      run_command(tcbench_binary() + " simulate --param dt=0.05" + kLoop + " --terminal-file " + other, true);
+  EXPECT_EQ(disagreeing.exit_code, 2);
+  EXPECT_EQ(disagreeing.out,
+            "tcbench: " + other +
+                ": field 'system.parameters.dt': the file was trained with dt = 0.04, not 0.05\n");
+}
+
 TEST_F(CliTerminalFile, TheTrajectoryFileHasEveryStepWithItsSolve) {
   const auto r = run_command(tcbench_binary() + " simulate" + kProblem + " --terminal-file " + cost_ +
                              " --json --trajectory " + (dir_ / "t.csv"));
@@ -150,6 +183,9 @@ TEST_F(CliTerminalFile, NotJsonAndFlagMistakesExitTwo) {
   r = run_command(tcbench_binary() + " simulate" + kProblem, true);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.out, "tcbench: --terminal or --terminal-file is required\n");
+  r = run_command(tcbench_binary() + " simulate --x0 0.4,-0.4,0,0 --horizon 8" + kLqr, true);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "tcbench: --system or --terminal-file is required\n");
   r = run_command(tcbench_binary() + " train --system orbital --terminal lqr --save /nonexistent/dir/c.json",
                   true);
   EXPECT_EQ(r.exit_code, 2);

@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 using test::example_binary;
 using test::run_command;
 
+// What the user's program's messages start with: the file name it runs as.
+std::string example_name() { return fs::path(example_binary()).filename().string(); }
+
 // The lines of `text` without the entry of `name` in `tcbench list` (its line and its parameter lines).
 std::string without_entry(const std::string& text, const std::string& name) {
   std::istringstream in(text);
@@ -55,7 +58,8 @@ TEST(Extension, TheUserProgramChecksTheUserSystemsParameters) {
                       " simulate --system pendulum --param theta_max=2 --terminal lqr --horizon 5 --x0 0.1,0",
                   true);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.out.rfind("tcbench: system 'pendulum': parameter 'theta_max' must be < pi/2", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.rfind(example_name() + ": system 'pendulum': parameter 'theta_max' must be < pi/2", 0), 0u)
+      << r.out;
 }
 
 const char* kSuite = R"(
@@ -197,7 +201,7 @@ TEST_F(ExtensionSuite, AFileTerminalIsCheckedWithTheSuite) {
                                    terminal_entry);
     return run("run " + path + " --out " + (dir_ / "never"), 2);
   };
-  const std::string prefix = "tcbench: " + (dir_ / "bad.toml");
+  const std::string prefix = example_name() + ": " + (dir_ / "bad.toml");
   EXPECT_EQ(
       suite_error("[[terminal]]\nfile = \"p.json\"\n"),
       prefix +

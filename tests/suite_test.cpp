@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "tcbench/io/csv.hpp"
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/systems/catalog.hpp"
@@ -586,7 +587,7 @@ TEST(SuiteErrors, InitialStates) {
   EXPECT_EQ(
       parse_error(with_system("name = \"orbital\"\ninitial_states = [[0.4, -0.7, 0, 0]]")),
       "t.toml:5:25: 'system[0].initial_states[0][1]' = -0.7 is outside the state box X of system 'orbital' "
-      "(component 1 must lie in [-0.5, 0.5])");
+      "(x2 must lie in [-0.5, 0.5])");
   // The box follows the parameters: x_max = 1 admits -0.7.
   EXPECT_EQ(parse_error(with_system(
                 "name = \"orbital\"\nparams = { x_max = 1 }\ninitial_states = [[0.4, -0.7, 0, 0]]")),
@@ -634,7 +635,7 @@ points = [2, 1, 1, 1])");
   EXPECT_EQ(
       parse_error(grid_outside),
       "t.toml:7:10: 'system[0].initial_states.grid.upper[0]' = 0.6 is outside the state box X of system "
-      "'orbital' (component 0 must lie in [-0.5, 0.5])");
+      "'orbital' (x1 must lie in [-0.5, 0.5])");
   const std::string grid_zero_points = with_system(R"(name = "orbital"
 [system.initial_states.grid]
 lower = [-0.1, 0, 0, 0]
@@ -1218,6 +1219,21 @@ TEST(SuiteErrors, BackEnds) {
        "update is monotone), got 'adaptive'"},
   };
   for (const auto& [text, message] : cases) EXPECT_EQ(parse_error(text), message) << text;
+}
+
+// The committed paper results were written before a system or strategy could declare a version: the
+// paper suite still expands to their ids, because only a declared version enters the canonical text
+// and no built-in declares one.
+TEST(ScenarioIds, ThePaperSuiteKeepsTheIdsOfItsCommittedResults) {
+  const std::string root = TCBENCH_SOURCE_DIR;
+  const std::vector<Scenario> all = expand(parse_suite_file(root + "/suites/paper.toml"));
+  const CsvTable committed = read_csv_file(root + "/reports/paper/results.csv");
+  std::set<std::string> grid;
+  for (const auto& row : committed.rows) {
+    if (row[committed.require_column("origin")] == "grid")
+      grid.insert(row[committed.require_column("scenario_id")]);
+  }
+  EXPECT_EQ(ids_of(all), grid);
 }
 
 TEST(ScenarioIds, CanonicalTextAndHash) {

@@ -132,10 +132,8 @@ TEST(TerminalFile, EveryFieldIsCheckedAndNamed) {
             "f.json: field 'system.parameters.dt': must be a number, got string");
   EXPECT_EQ(error_of([](J& j) { j["system"]["parameters"]["mass"] = 1.0; }),
             "f.json: field 'system.parameters.mass': system 'orbital' has no parameter 'mass'");
-  EXPECT_EQ(
-      error_of([](J& j) { j["strategy"]["name"] = "lqrr"; }),
-      "f.json: field 'strategy.name': unknown terminal strategy 'lqrr' (valid: none, lqr, lqr-tail, adp-pi, "
-      "avi)");
+  EXPECT_EQ(error_of([](J& j) { j["strategy"]["name"] = "lqrr"; }),
+            "f.json: field 'strategy.name': unknown terminal strategy 'lqrr' (did you mean 'lqr'?)");
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"].erase("omega"); }),
             "f.json: field 'strategy.options.omega': missing");
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"]["omega"] = "-1"; }),

@@ -5,6 +5,7 @@
 // process that evaluates it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <string>
 
@@ -94,8 +95,13 @@ TEST(WorkerCrash, CrashesInARowStopTheSweepWithOneLine) {
   const auto r =
       run_command(faulty_binary() + " run " + file + " -q --jobs 2 --no-trajectories --out " + out, true);
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_NE(r.out.find("tcbench: stopped: 3 worker processes crashed in a row"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("resume with: "), std::string::npos) << r.out;
+  // Every line names the program that runs (its file name), as the resume command does.
+  const std::string program = std::filesystem::path(faulty_binary()).filename().string();
+  EXPECT_NE(r.out.find(program + ": stopped: 3 worker processes crashed in a row"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("resume with: " + program + " run " + file + " --out " + out + " --resume\n"),
+            std::string::npos)
+      << r.out;
   const auto got = rows(out);
   EXPECT_GE(got.size(), 3u);
   EXPECT_LT(got.size(), 6u);  // it stopped: the last initial states never ran

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plural.hpp"
 #include "tcbench/enum_names.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/stopwatch.hpp"
@@ -198,8 +199,9 @@ ClosedLoopResult simulate_closed_loop(const Problem& problem, const TerminalCost
   if (auto msg = settings.validate()) throw Error("closed loop: " + *msg);
   const System& sys = *problem.system;
   if (x0.size() != sys.nx())
-    throw Error(fmt::format("closed loop: x0 has {} entries, system '{}' has {} states", x0.size(),
-                            sys.name(), sys.nx()));
+    throw Error(fmt::format("closed loop: x0 has {}, system '{}' has {}",
+                            counted(x0.size(), "entry", "entries"), sys.name(),
+                            counted(sys.nx(), "state", "states")));
   return LoopRun(problem, terminal, solver, horizon, settings).run(x0);
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string_view>
 
+#include "plural.hpp"
 #include "tcbench/error.hpp"
 
 namespace tcbench::horizon {
@@ -206,7 +207,8 @@ double grune_alpha(const std::vector<double>& gammas, int N) {
   constexpr std::string_view fn = "grune_alpha";
   if (N < 1) fail(fn, fmt::format("N must be >= 1, got {}", N));
   if (gammas.size() < static_cast<std::size_t>(N)) {
-    fail(fn, fmt::format("gammas has {} entries, N = {} needs gamma_1..gamma_N", gammas.size(), N));
+    fail(fn, fmt::format("gammas has {}, N = {} needs gamma_1..gamma_N",
+                         counted(gammas.size(), "entry", "entries"), N));
   }
   check_gammas(fn, gammas);
   double log_p = 0.0;

@@ -16,7 +16,8 @@ void require_bounded(const Box& box, const char* who) {
     throw Error(fmt::format("{}: the box must be bounded", who));
   }
   for (int i = 0; i < box.dim(); ++i) {
-    if (box.lower(i) > box.upper(i)) throw Error(fmt::format("{}: empty box in coordinate {}", who, i));
+    if (box.lower(i) > box.upper(i))
+      throw Error(fmt::format("{}: empty box in coordinate {} (of 1..{})", who, i + 1, box.dim()));
   }
 }
 

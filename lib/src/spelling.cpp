@@ -1,5 +1,8 @@
 #include "tcbench/spelling.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 
 namespace tcbench {
@@ -34,6 +37,13 @@ std::optional<std::string> closest_name(std::string_view word, const std::vector
     }
   }
   return best;
+}
+
+std::string name_hint(std::string_view word, const std::vector<std::string>& candidates,
+                      std::string_view valid_word) {
+  if (candidates.empty()) return "";
+  if (auto best = closest_name(word, candidates)) return fmt::format(" (did you mean '{}'?)", *best);
+  return fmt::format(" ({}: {})", valid_word, fmt::join(candidates, ", "));
 }
 
 }  // namespace tcbench

@@ -5,11 +5,32 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 #include "tcbench/spelling.hpp"
 #include "tcbench/systems/catalog.hpp"
 
 namespace tcbench::cli {
+namespace {
+
+std::string& name_storage() {
+  static std::string name = "tcbench";
+  return name;
+}
+
+}  // namespace
+
+const std::string& program_name() { return name_storage(); }
+
+void set_program_name(const char* argv0) {
+  std::filesystem::path path = argv0 != nullptr ? argv0 : "";
+  if (path == "/proc/self/exe") {
+    std::error_code ec;
+    path = std::filesystem::read_symlink(path, ec);
+  }
+  const std::string name = path.filename().string();
+  name_storage() = name.empty() ? "tcbench" : name;
+}
 
 Vector parse_vector(const std::string& text, const std::string& flag) {
   std::vector<double> values;
@@ -34,12 +55,16 @@ Vector parse_vector(const std::string& text, const std::string& flag) {
   return Eigen::Map<Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
+UsageError not_one_of(const std::string& flag, const std::vector<std::string>& names,
+                      const std::string& got) {
+  const auto best = closest_name(got, names);
+  return UsageError(fmt::format("{} must be one of {}, got '{}'{}", flag, fmt::join(names, ", "), got,
+                                best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
+}
+
 OcpBackend parse_backend_flag(const std::string& name) {
   if (const auto backend = parse_ocp_backend(name)) return *backend;
-  const std::vector<std::string> names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
-  const auto best = closest_name(name, names);
-  throw UsageError(fmt::format("--backend must be one of {}, got '{}'{}", fmt::join(names, ", "), name,
-                               best ? fmt::format(" (did you mean '{}'?)", *best) : std::string()));
+  throw not_one_of("--backend", {kOcpBackendNames.names.begin(), kOcpBackendNames.names.end()}, name);
 }
 
 // --backend (run, slurm): every solver profile of the suite on that back end, so that one suite file serves
@@ -79,8 +104,11 @@ ParameterOverrides ProblemArgs::overrides() const {
 Problem ProblemArgs::problem() const { return make_problem(system, overrides()); }
 
 void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
-  cmd.add_option("--system", args.system, "System name (see 'tcbench list')")->required();
-  cmd.add_option("--terminal", args.terminal, "Terminal-cost strategy (see 'tcbench list')")->required();
+  cmd.add_option("--system", args.system, fmt::format("System name (see '{} list')", program_name()))
+      ->required();
+  cmd.add_option("--terminal", args.terminal,
+                 fmt::format("Terminal-cost strategy (see '{} list')", program_name()))
+      ->required();
   cmd.add_option("--set", args.strategy_options, "Strategy option key=value (repeatable)");
   cmd.add_option("--param", args.system_parameters, "System parameter key=value (repeatable)");
 }
@@ -88,9 +116,9 @@ void add_problem_options(CLI::App& cmd, ProblemArgs& args) {
 std::string no_result_line(std::size_t errors, std::size_t crashed, std::size_t rows, const std::string& dir,
                            const std::string& hint) {
   return fmt::format(
-      "tcbench: {} of {} scenarios did not run to a result: {} error, {} crashed (see {}/results.csv, status "
+      "{}: {} of {} scenarios did not run to a result: {} error, {} crashed (see {}/results.csv, status "
       "and message); {}",
-      errors + crashed, rows, errors, crashed, dir, hint);
+      program_name(), errors + crashed, rows, errors, crashed, dir, hint);
 }
 
 nlohmann::json json_number(double v) {

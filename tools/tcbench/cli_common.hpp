@@ -17,7 +17,15 @@
 
 namespace tcbench::cli {
 
-/// A mistake in the command line: printed as "tcbench: message", exit status 2.
+/// The running program's name, which every message of the command line starts with: the file name
+/// of argv[0] ("tcbench" for the stock binary, "my-tcbench" for a user's TCBENCH_MAIN program).
+/// "tcbench" until tcbench::main sets it.
+const std::string& program_name();
+/// Sets program_name() from argv[0] (null or empty: "tcbench"; "/proc/self/exe", how a sweep starts
+/// its workers, the file it links to).
+void set_program_name(const char* argv0);
+
+/// A mistake in the command line: printed as "PROGRAM: message", exit status 2.
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -32,13 +40,16 @@ inline constexpr int kExitScenariosFailed = 3;
 inline constexpr int kExitInterrupted = 130;  ///< `run` stopped by SIGINT or SIGTERM (once)
 
 /// The last line on stderr of a `run` or `merge` whose results hold `errors` + `crashed` rows without a
-/// result among `rows`: "tcbench: 2 of 60 scenarios did not run to a result: 1 error, 1 crashed (see
+/// result among `rows`: "PROGRAM: 2 of 60 scenarios did not run to a result: 1 error, 1 crashed (see
 /// DIR/results.csv, status and message); HINT".
 std::string no_result_line(std::size_t errors, std::size_t crashed, std::size_t rows, const std::string& dir,
                            const std::string& hint);
 
 /// Parses "a,b,c" into a vector; throws UsageError naming `flag` on a malformed or non-finite entry.
 Vector parse_vector(const std::string& text, const std::string& flag);
+
+/// "FLAG must be one of a, b, c, got 'GOT' (did you mean 'b'?)", the last part when a name is close.
+UsageError not_one_of(const std::string& flag, const std::vector<std::string>& names, const std::string& got);
 
 /// The back end named by `--backend` (ipopt, riccati); throws UsageError naming the flag, the valid names
 /// and the closest one.

@@ -200,7 +200,7 @@ Runner add_compare_command(CLI::App& app) {
       out << o.markdown;
       if (!out) throw UsageError(fmt::format("{}: cannot write file", a->out));
     }
-    if (!o.untested_message.empty()) fmt::print(stderr, "tcbench: {}\n", o.untested_message);
+    if (!o.untested_message.empty()) fmt::print(stderr, "{}: {}\n", program_name(), o.untested_message);
     return o.status;
   };
 }

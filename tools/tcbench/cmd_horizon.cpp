@@ -185,7 +185,7 @@ int run_horizon(const HorizonArgs& a) {
   if (a.method == "ka") return run_ka(a);
   if (a.method == "avi") return run_avi(a);
   if (a.method == "grune") return run_grune(a);
-  throw UsageError(fmt::format("--method must be ka, avi or grune, got '{}'", a.method));
+  throw not_one_of("--method", {"ka", "avi", "grune"}, a.method);
 }
 
 }  // namespace
@@ -196,8 +196,7 @@ Runner add_horizon_command(CLI::App& app) {
       app.add_subcommand("horizon", "Theoretical minimal stabilising horizon from certificate constants");
   cmd->add_option("--method", args->method,
                   "ka (Kohler-Allgower tail), avi (seed Theorem 5) or grune (no V_f)")
-      ->required()
-      ->check(CLI::IsMember({"ka", "avi", "grune"}));
+      ->required();  // checked by run_horizon, which suggests the closest method
   auto& o = args->options;
   o["--C"] = cmd->add_option("--C", args->C, "ka: overshoot constant C >= 1 of the local law");
   o["--rho"] = cmd->add_option("--rho", args->rho, "ka: decay rate rho in (0, 1)");

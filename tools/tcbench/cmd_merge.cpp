@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "plural.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/merge.hpp"
@@ -25,9 +26,9 @@ Runner add_merge_command(CLI::App& app) {
   return [a] {
     const MergeSummary s = merge_outputs(a->inputs, a->out, MergeOptions{a->allow_partial});
     const ReportResult r = write_report(a->out, ReportOptions{});
-    for (const auto& gap : s.gaps) fmt::print(stderr, "tcbench: partial merge: {}\n", gap);
-    fmt::print(stderr, "merged {} rows ({} identical duplicates) into {}\n", s.rows, s.duplicates,
-               r.report_path);
+    for (const auto& gap : s.gaps) fmt::print(stderr, "{}: partial merge: {}\n", program_name(), gap);
+    fmt::print(stderr, "merged {} ({}) into {}\n", counted(s.rows, "row", "rows"),
+               counted(s.duplicates, "identical duplicate", "identical duplicates"), r.report_path);
     // As for `run`: the merged results say whether every scenario ran to a result (exit status 3 if not).
     std::size_t errors = 0, crashed = 0;
     for (const auto& [status, n] : r.status_counts) {
@@ -35,10 +36,11 @@ Runner add_merge_command(CLI::App& app) {
       if (status == to_string(ScenarioStatus::kCrashed)) crashed = n;
     }
     if (errors + crashed == 0) return kExitOk;
-    fmt::print(
-        stderr, "{}\n",
-        no_result_line(errors, crashed, r.scenarios, a->out,
-                       "rerun them with tcbench run --resume in their shard's directory, then merge again"));
+    fmt::print(stderr, "{}\n",
+               no_result_line(
+                   errors, crashed, r.scenarios, a->out,
+                   fmt::format("rerun them with {} run --resume in their shard's directory, then merge again",
+                               program_name())));
     return kExitScenariosFailed;
   };
 }

@@ -16,6 +16,7 @@
 
 #include "cli_common.hpp"
 #include "disk_failure.hpp"
+#include "plural.hpp"
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/report/report.hpp"
 #include "tcbench/sweep/sweeper.hpp"
@@ -70,7 +71,8 @@ class Progress final : public SweepObserver {
     start_ = std::chrono::steady_clock::now();
     grid_ = grid_to_run;
     if (quiet_) return;
-    fmt::print(stderr, "running {} scenarios ({} already done)", grid_to_run, skipped);
+    fmt::print(stderr, "running {} ({} already done)", counted(grid_to_run, "scenario", "scenarios"),
+               skipped);
     if (search_groups > 0)
       fmt::print(stderr, ", then {} minimal-horizon search group{}", search_groups,
                  search_groups == 1 ? "" : "s");
@@ -140,9 +142,9 @@ int finish(const SweepSummary& s, const ReportResult& report, bool quiet, const 
            const std::string& resume_hint) {
   if (!s.stopped_because.empty()) {
     fmt::print(stderr,
-               "tcbench: stopped: {}; {} finished scenarios are saved in {}/results.csv\n"
+               "{}: stopped: {}; {} finished scenarios are saved in {}/results.csv\n"
                "resume with: {}\n",
-               s.stopped_because, s.run, out_dir, resume_hint);
+               program_name(), s.stopped_because, s.run, out_dir, resume_hint);
     return kExitFailure;
   }
   if (s.interrupted) {
@@ -199,13 +201,12 @@ int run_suite(const RunArgs& a) {
   if (!a.backend.empty()) o.backend = std::string(to_string(parse_backend_flag(a.backend)));
   // The copy stays verbatim (the report echoes it); what --backend changed is said in its first line.
   if (!a.backend.empty()) {
-    o.suite_text =
-        fmt::format("# run with tcbench run --backend {}: every solver profile on that back end\n{}",
-                    a.backend, o.suite_text);
+    o.suite_text = fmt::format("# run with {} run --backend {}: every solver profile on that back end\n{}",
+                               program_name(), a.backend, o.suite_text);
   }
 
-  const std::string resume_hint = fmt::format("tcbench run {} --out {} --resume{}{}", a.suite, o.out_dir,
-                                              a.backend.empty() ? "" : " --backend " + a.backend,
+  const std::string resume_hint = fmt::format("{} run {} --out {} --resume{}{}", program_name(), a.suite,
+                                              o.out_dir, a.backend.empty() ? "" : " --backend " + a.backend,
                                               a.shard.empty() ? "" : " --shard " + a.shard);
   fmt::format_to_n(
       g_stop_notice, sizeof g_stop_notice - 1,

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cli_common.hpp"
+#include "plural.hpp"
 #include "tcbench/closed_loop.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -35,6 +36,15 @@ struct SimulateArgs : ProblemArgs {
 };
 
 std::vector<double> to_std(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+
+// Names the first component outside X as results.csv names its column (x1, x2, ...).
+void check_inside_state_box(const Vector& x0, const Box& X) {
+  for (Eigen::Index i = 0; i < x0.size(); ++i) {
+    if (x0[i] >= X.lower[i] && x0[i] <= X.upper[i]) continue;
+    throw UsageError(fmt::format("--x0 [{}] is outside the state box X: x{} = {} must lie in [{}, {}]",
+                                 fmt::join(to_std(x0), ","), i + 1, x0[i], X.lower[i], X.upper[i]));
+  }
+}
 
 // The scenario the command line describes, as a suite would expand it.
 Scenario simulated_scenario(const SimulateArgs& a, const Problem& problem, const Vector& x0,
@@ -146,15 +156,10 @@ int run_simulate(const SimulateArgs& a) {
   }
   const Vector x0 = parse_vector(a.x0, "--x0");
   if (x0.size() != problem.nx()) {
-    throw UsageError(
-        fmt::format("--x0 has {} entries, system '{}' has {} states", x0.size(), a.system, problem.nx()));
+    throw UsageError(fmt::format("--x0 has {}, system '{}' has {}", counted(x0.size(), "entry", "entries"),
+                                 a.system, counted(problem.nx(), "state", "states")));
   }
-  const Box& X = problem.system->state_box();
-  if (!X.contains(x0)) {
-    throw UsageError(fmt::format("--x0 [{}] is outside the state box X = [{}] x [{}]",
-                                 fmt::join(to_std(x0), ","), fmt::join(to_std(X.lower), ","),
-                                 fmt::join(to_std(X.upper), ",")));
-  }
+  check_inside_state_box(x0, problem.system->state_box());
   ClosedLoopSettings loop;
   loop.steps = a.steps;
   loop.convergence_tol = a.convergence_tol;
@@ -208,8 +213,11 @@ Runner add_simulate_command(CLI::App& app) {
   cmd->add_option(
       "--trajectory", args->trajectory,
       "Write the closed loop to this CSV file: k, x, u, stage cost, solve status, iterations, solve time");
+  // The file names its system: --system is needed only without one (and must agree with it).
+  cmd->get_option("--system")->required(false);
   return [args] {
     if (!args->terminal_file.empty()) take_terminal_from_file(*args, args->terminal_file);
+    if (args->system.empty()) throw UsageError("--system or --terminal-file is required");
     if (args->terminal.empty()) throw UsageError("--terminal or --terminal-file is required");
     return run_simulate(*args);
   };

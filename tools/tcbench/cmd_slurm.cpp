@@ -76,16 +76,17 @@ std::string shard_script(const SlurmArgs& a, const Paths& p, const std::string& 
       "#SBATCH --cpus-per-task={cpus}\n"
       "#SBATCH --output={log}\n"
       "{common}"
-      "# Written by `tcbench slurm`: array task K runs shard K of {n} of the suite. Each task solves on the\n"
+      "# Written by `{prog} slurm`: array task K runs shard K of {n} of the suite. Each task solves on the\n"
       "# CPUs Slurm grants it (SLURM_CPUS_PER_TASK and its affinity mask set the job count). --resume:\n"
       "# a requeued or resubmitted task goes on from the rows its shard has finished.\n"
       "set -eu\n"
       "exec {exe} run {suite} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --out "
       "{out}\"$SLURM_ARRAY_TASK_ID\"{flags}\n",
-      fmt::arg("name", name), fmt::arg("n", a.shards), fmt::arg("cpus", a.cpus_per_task),
-      fmt::arg("log", (p.slurm / "shard-%a.log").string()), fmt::arg("common", common_directives(a)),
-      fmt::arg("exe", shell_quote(p.executable)), fmt::arg("suite", shell_quote(p.suite)),
-      fmt::arg("out", shell_quote(p.shard(""))), fmt::arg("flags", run_flags));
+      fmt::arg("prog", program_name()), fmt::arg("name", name), fmt::arg("n", a.shards),
+      fmt::arg("cpus", a.cpus_per_task), fmt::arg("log", (p.slurm / "shard-%a.log").string()),
+      fmt::arg("common", common_directives(a)), fmt::arg("exe", shell_quote(p.executable)),
+      fmt::arg("suite", shell_quote(p.suite)), fmt::arg("out", shell_quote(p.shard(""))),
+      fmt::arg("flags", run_flags));
 }
 
 std::string merge_script(const SlurmArgs& a, const Paths& p, const std::string& name) {
@@ -98,13 +99,14 @@ std::string merge_script(const SlurmArgs& a, const Paths& p, const std::string& 
       "#SBATCH --cpus-per-task=1\n"
       "#SBATCH --output={log}\n"
       "{common}"
-      "# Written by `tcbench slurm`: submitted with --dependency=afterok on the shards' array job, so it\n"
+      "# Written by `{prog} slurm`: submitted with --dependency=afterok on the shards' array job, so it\n"
       "# starts only when every shard succeeded; joins them into one output directory and its report.\n"
       "set -eu\n"
       "exec {exe} merge{inputs} --out {out}\n",
-      fmt::arg("name", name), fmt::arg("log", (p.slurm / "merge.log").string()),
-      fmt::arg("common", common_directives(a)), fmt::arg("exe", shell_quote(p.executable)),
-      fmt::arg("inputs", inputs), fmt::arg("out", shell_quote(p.out.string())));
+      fmt::arg("prog", program_name()), fmt::arg("name", name),
+      fmt::arg("log", (p.slurm / "merge.log").string()), fmt::arg("common", common_directives(a)),
+      fmt::arg("exe", shell_quote(p.executable)), fmt::arg("inputs", inputs),
+      fmt::arg("out", shell_quote(p.out.string())));
 }
 
 // sbatch missing or refusing: the cluster's answer, not a mistake in the input (exit status 1).
@@ -171,7 +173,7 @@ int run_slurm(const SlurmArgs& a) {
     shards_id = submit(shell_quote(shards_file));
     merge_id = submit("--dependency=afterok:" + shards_id + " " + shell_quote(merge_file));
   } catch (const SubmitError& e) {
-    fmt::print(stderr, "tcbench: {}{}\n", one_line(e.what()),
+    fmt::print(stderr, "{}: {}{}\n", program_name(), one_line(e.what()),
                shards_id.empty()
                    ? std::string()
                    : fmt::format("; the shards were submitted as job {} (scancel {} to withdraw them)",

@@ -17,6 +17,15 @@ void take_terminal_from_file(ProblemArgs& args, const std::string& path) {
   const TerminalFile file = read_terminal_file(path);
   args.terminal = file.strategy;
   for (const auto& [key, value] : file.options) args.strategy_options.push_back(key + "=" + value);
+  if (args.system.empty()) args.system = file.system;
+  // The parameters it was trained with, under any --param given: load_terminal_file then checks that
+  // they agree. Another --system gets none of them (that check names the system instead).
+  if (args.system != file.system) return;
+  const ParameterOverrides given = args.overrides();
+  for (const auto& [name, value] : file.parameters) {
+    // fmt's shortest text reads back to the same double: the check compares bit for bit.
+    if (!given.contains(name)) args.system_parameters.push_back(fmt::format("{}={}", name, value));
+  }
 }
 
 TrainedTerminal load_terminal_file(const ProblemArgs& args, const std::string& path, const Problem& problem) {

@@ -10,8 +10,9 @@
 namespace tcbench::cli {
 
 /// simulate --terminal-file: reads and checks the file in itself and makes `args` name its strategy
-/// and options, so that the verb checks and reports them as if they had been given. Throws
-/// TerminalFileError for a bad file, UsageError when --terminal or --set was given as well.
+/// and options, and its system and parameters where --system and --param did not, so that the verb
+/// checks and reports them as if they had been given. Throws TerminalFileError for a bad file,
+/// UsageError when --terminal or --set was given as well.
 void take_terminal_from_file(ProblemArgs& args, const std::string& path);
 
 /// The trained terminal the file holds, after checking that it was trained for the problem of the

@@ -19,4 +19,10 @@ namespace tcbench {
 [[nodiscard]] std::optional<std::string> closest_name(std::string_view word,
                                                       const std::vector<std::string>& candidates);
 
+/// What a message about an unknown name appends: " (did you mean 'x'?)" when closest_name finds one,
+/// else " (VALID_WORD: a, b, c)"; "" without candidates. The suite parser, the registries and the
+/// command line all say it so.
+[[nodiscard]] std::string name_hint(std::string_view word, const std::vector<std::string>& candidates,
+                                    std::string_view valid_word = "valid");
+
 }  // namespace tcbench

@@ -12,6 +12,7 @@
 
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/spelling.hpp"
 
 namespace tcbench {
 namespace {
@@ -38,7 +39,10 @@ std::string to_string(TimeMetric metric) {
 TimeMetric parse_time_metric(const std::string& text) {
   if (text == "real_time") return TimeMetric::kRealTime;
   if (text == "cpu_time") return TimeMetric::kCpuTime;
-  throw Error(fmt::format("unknown time metric '{}' (expected real_time or cpu_time)", text));
+  const auto best = closest_name(text, {"real_time", "cpu_time"});
+  throw Error(
+      fmt::format("unknown time metric '{}' ({})", text,
+                  best ? fmt::format("did you mean '{}'?", *best) : "expected real_time or cpu_time"));
 }
 
 BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& source_name,

@@ -1,7 +1,6 @@
 #include "tcbench/io/terminal_file.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <cmath>
 #include <limits>
@@ -9,7 +8,9 @@
 #include <set>
 #include <utility>
 
+#include "plural.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/spelling.hpp"
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/terminal/cost_codec.hpp"
 #include "tcbench/version.hpp"
@@ -106,8 +107,8 @@ void read_strategy(const CostFields& root, TerminalFile& f) {
     if (i.name == f.strategy) info = std::move(i);
   }
   if (!info) {
-    strategy.fail("name", fmt::format("unknown terminal strategy '{}' (valid: {})", f.strategy,
-                                      fmt::join(strategy_names(), ", ")));
+    strategy.fail("name", fmt::format("unknown terminal strategy '{}'{}", f.strategy,
+                                      name_hint(f.strategy, strategy_names())));
   }
   if (!cost_codec(f.strategy))
     strategy.fail("name", fmt::format("strategy '{}' registers no cost codec, so its costs cannot be loaded",
@@ -250,9 +251,11 @@ void check_terminal_file_fits(const TerminalFile& f, const std::string& system,
       fail("system.parameters." + name, fmt::format("system '{}' has no parameter '{}'", system, name));
   }
   if (f.nx != problem.nx())
-    fail("system.nx", fmt::format("the file has {} states, system '{}' has {}", f.nx, system, problem.nx()));
+    fail("system.nx", fmt::format("the file has {}, system '{}' has {}", counted(f.nx, "state", "states"),
+                                  system, problem.nx()));
   if (f.nu != problem.nu())
-    fail("system.nu", fmt::format("the file has {} inputs, system '{}' has {}", f.nu, system, problem.nu()));
+    fail("system.nu", fmt::format("the file has {}, system '{}' has {}", counted(f.nu, "input", "inputs"),
+                                  system, problem.nu()));
 }
 
 TrainedTerminal restore_trained_terminal(const TerminalFile& f, const Problem& problem) {

@@ -38,9 +38,7 @@ std::string type_name(const toml::node& n) {
 
 // " (did you mean 'x'?)" or " (valid: a, b, c)".
 std::string hint(std::string_view word, const Names& candidates, std::string_view valid_word) {
-  if (candidates.empty()) return "";
-  if (auto best = closest_name(word, candidates)) return fmt::format(" (did you mean '{}'?)", *best);
-  return fmt::format(" ({}: {})", valid_word, fmt::join(candidates, ", "));
+  return name_hint(word, candidates, valid_word);
 }
 
 bool is_identifier(std::string_view s, bool allow_dot) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "plural.hpp"
 #include "suite/canonical.hpp"
 #include "tcbench/suite/scenario.hpp"
 
@@ -20,8 +21,9 @@ namespace {
   const int nx = problem.nx();
   const toml::array& a = r.expect_array(node, path, "numbers");
   if (static_cast<int>(a.size()) != nx) {
-    r.fail(r.at(node), fmt::format("'{}' has {} entries, but system '{}' has {} states", path, a.size(),
-                                   problem.name(), nx));
+    r.fail(r.at(node),
+           fmt::format("'{}' has {}, but system '{}' has {}", path, counted(a.size(), "entry", "entries"),
+                       problem.name(), counted(nx, "state", "states")));
   }
   const Box& box = problem.system->state_box();
   Vector x(nx);
@@ -31,9 +33,8 @@ namespace {
     x[i] = r.expect_number(e, epath);
     if (!(x[i] >= box.lower[i] && x[i] <= box.upper[i])) {
       r.fail(r.at(e),
-             fmt::format("'{}' = {} is outside the state box X of system '{}' (component {} must lie in "
-                         "[{}, {}])",
-                         epath, x[i], problem.name(), i, box.lower[i], box.upper[i]));
+             fmt::format("'{}' = {} is outside the state box X of system '{}' (x{} must lie in [{}, {}])",
+                         epath, x[i], problem.name(), i + 1, box.lower[i], box.upper[i]));
     }
   }
   return x;
@@ -65,8 +66,9 @@ void parse_grid(const TomlReader& r, const toml::node& node, const std::string& 
   const toml::array& pts = r.expect_array(points_node, ppath, "integers");
   const int nx = problem.nx();
   if (static_cast<int>(pts.size()) != nx) {
-    r.fail(r.at(points_node), fmt::format("'{}' has {} entries, but system '{}' has {} states", ppath,
-                                          pts.size(), problem.name(), nx));
+    r.fail(r.at(points_node),
+           fmt::format("'{}' has {}, but system '{}' has {}", ppath, counted(pts.size(), "entry", "entries"),
+                       problem.name(), counted(nx, "state", "states")));
   }
   std::size_t total = 1;
   for (int i = 0; i < nx; ++i) {
@@ -152,10 +154,9 @@ InitialStateSpec parse_initial_states(const TomlReader& r, const toml::node& nod
       const toml::node& e = *a->get(i);
       const std::string epath = element(path, i);
       if (!e.is_array()) {
-        r.fail(r.at(e),
-               fmt::format("'{}' must be a state (an array of {} numbers; initial_states is a list of "
-                           "states such as [[0.1, 0.2]]), got {}",
-                           epath, problem.nx(), type_name(e)));
+        r.fail(r.at(e), fmt::format("'{}' must be a state (an array of {}; initial_states is a list of "
+                                    "states such as [[0.1, 0.2]]), got {}",
+                                    epath, counted(problem.nx(), "number", "numbers"), type_name(e)));
       }
       Vector x = parse_state(r, e, epath, problem);
       if (auto [it, inserted] = seen.try_emplace(detail::canonical_vector(x), i); !inserted) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "plural.hpp"
+
 namespace tcbench {
 namespace {
 
@@ -25,7 +27,8 @@ double finite_number(const nlohmann::json& j, const std::string& path) {
 const nlohmann::json& array(const nlohmann::json& j, const std::string& path, Eigen::Index size) {
   if (!j.is_array()) throw CostFieldError(path, fmt::format("must be an array, got {}", j.type_name()));
   if (size >= 0 && j.size() != static_cast<std::size_t>(size))
-    throw CostFieldError(path, fmt::format("must have {} entries, got {}", size, j.size()));
+    throw CostFieldError(path,
+                         fmt::format("must have {}, got {}", counted(size, "entry", "entries"), j.size()));
   return j;
 }
 

@@ -1,12 +1,12 @@
 #include "tcbench/terminal/option_reader.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <charconv>
 #include <cmath>
 
 #include "tcbench/error.hpp"
+#include "tcbench/spelling.hpp"
 
 namespace tcbench {
 
@@ -20,9 +20,8 @@ OptionReader::OptionReader(std::string owner, const StrategyOptions& given,
   }
   for (const auto& [key, value] : given) {
     if (!values_.contains(key)) {
-      throw Error(
-          fmt::format("strategy '{}' has no option '{}' (valid: {})", owner_, key,
-                      valid.empty() ? std::string("none") : fmt::format("{}", fmt::join(valid, ", "))));
+      throw Error(fmt::format("strategy '{}' has no option '{}'{}", owner_, key,
+                              valid.empty() ? std::string(" (valid: none)") : name_hint(key, valid)));
     }
     values_[key] = value;
   }

@@ -37,7 +37,8 @@ Matrix box_vertices(const Box& box) {
   }
   const int n = box.dim();
   for (int i = 0; i < n; ++i) {
-    if (box.lower(i) > box.upper(i)) throw Error(fmt::format("box_vertices: empty box in coordinate {}", i));
+    if (box.lower(i) > box.upper(i))
+      throw Error(fmt::format("box_vertices: empty box in coordinate {} (of 1..{})", i + 1, n));
   }
   if (n > 20) throw Error(fmt::format("box_vertices: 2^{} vertices are too many", n));
   const long count = 1L << n;
