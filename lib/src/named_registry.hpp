@@ -22,6 +22,14 @@ inline bool is_registry_name(std::string_view name) {
   });
 }
 
+/// A version a program, system or strategy declares: non-empty and of [A-Za-z0-9_.+-] ("1.2.0",
+/// "2024.1+git.abc"), so that it reads the same in file names, ids' canonical text and one-line messages.
+inline bool is_version_text(std::string_view version) {
+  return !version.empty() && std::all_of(version.begin(), version.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.' || c == '+';
+  });
+}
+
 /// `Entry` has a member `info` with a member `name`.
 template <class Entry>
 class NamedRegistry {
@@ -52,13 +60,24 @@ class NamedRegistry {
     for (const auto& e : entries()) out.push_back(e.info.name);
     return out;
   }
+  /// Copies only the entry found: scenario ids look up versions by name, once per scenario.
   [[nodiscard]] std::optional<Entry> find(const std::string& name) const {
-    for (auto& e : entries()) {
-      if (e.info.name == name) return std::move(e);
+    const std::lock_guard lock(mutex_);
+    for (const auto& e : entries_) {
+      if (e.info.name == name) return e;
     }
     return std::nullopt;
   }
   [[nodiscard]] bool contains(const std::string& name) const { return find(name).has_value(); }
+  /// The version the entry of that name declares (`info.version`); "" when it declares none or there
+  /// is no such entry.
+  [[nodiscard]] std::string version(const std::string& name) const {
+    const std::lock_guard lock(mutex_);
+    for (const auto& e : entries_) {
+      if (e.info.name == name) return e.info.version;
+    }
+    return {};
+  }
 
  private:
   mutable std::mutex mutex_;

@@ -11,7 +11,12 @@
 //   FAULTY_TCBENCH_FAULT_FILE=PATH   the fault strikes only in the first process to create PATH
 //   FAULTY_TCBENCH_WORKERS_UNREGISTERED=1   worker processes do not register "faulty" nor the system
 //       "faulty-integrator" (a double integrator only this program has), like a user's program whose
-//       setup skips its registrations there: their scenarios, and those V_inf solves, fail there
+//       setup skips its registrations there: the sweep refuses to start
+//   FAULTY_TCBENCH_WORKERS_DIFFER=1   worker processes register "faulty" with another version than the
+//       parent, like a setup whose registrations depend on the mode: the sweep refuses to start
+//   FAULTY_TCBENCH_VERSION=V   the program declares itself as "faulty_tcbench" version V
+//   (tcbench/program.hpp) FAULTY_TCBENCH_SYSTEM_VERSION=V   "faulty-integrator" declares version V (it enters
+//   scenario ids)
 // Where no fault strikes the cost is x'Px with the LQR's P, a cost whose loops converge.
 #include <fcntl.h>
 #include <unistd.h>
@@ -25,6 +30,7 @@
 #include <tcbench/cli/main.hpp>
 #include <tcbench/error.hpp>
 #include <tcbench/lqr.hpp>
+#include <tcbench/program.hpp>
 #include <tcbench/sweep/worker.hpp>
 #include <tcbench/systems/catalog.hpp>
 #include <tcbench/systems/linear.hpp>
@@ -104,15 +110,26 @@ bool is_sweep_worker() {
   return cmdline.find(tcbench::kSweepWorkerFlag) != std::string::npos;
 }
 
+std::string environment_text(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? value : "";
+}
+
 void register_faulty() {
+  if (const std::string version = environment_text("FAULTY_TCBENCH_VERSION"); !version.empty())
+    tcbench::declare_program({"faulty_tcbench", version});
   if (std::getenv("FAULTY_TCBENCH_WORKERS_UNREGISTERED") != nullptr && is_sweep_worker()) return;
-  tcbench::register_system(
-      {"faulty-integrator", "test only: a double integrator, A = [1 1; 0 1], B = [0.5; 1]", {}},
-      make_integrator);
+  tcbench::register_system({"faulty-integrator",
+                            "test only: a double integrator, A = [1 1; 0 1], B = [0.5; 1]",
+                            {},
+                            environment_text("FAULTY_TCBENCH_SYSTEM_VERSION")},
+                           make_integrator);
+  const bool differ = std::getenv("FAULTY_TCBENCH_WORKERS_DIFFER") != nullptr && is_sweep_worker();
   tcbench::register_strategy(
       {"faulty",
        "test only: a terminal cost that fails the process evaluating it",
-       {{"fault", "abort", "abort, exit, kill or hang"}}},
+       {{"fault", "abort", "abort, exit, kill or hang"}},
+       differ ? "worker" : ""},
       [](const tcbench::StrategyOptions& options) -> std::unique_ptr<tcbench::Strategy> {
         const std::string fault = options.contains("fault") ? options.at("fault") : "abort";
         if (fault != "abort" && fault != "exit" && fault != "kill" && fault != "hang")

@@ -6,7 +6,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <string>
 
 #include "cli_common.hpp"
@@ -15,6 +14,7 @@
 #include "tcbench/cli/main.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/io_error.hpp"
+#include "tcbench/program.hpp"
 #include "tcbench/spelling.hpp"
 #include "tcbench/sweep/worker.hpp"
 #include "tcbench/version.hpp"
@@ -44,18 +44,27 @@ int reporting_errors(const F& f) {
   try {
     return f();
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    fmt::print(stderr, "{}: {}\n", program_name(), tcbench::one_line(e.what()));
     return kExitUsage;
   } catch (const tcbench::IoError& e) {  // the machine's fault, not the input's
-    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    fmt::print(stderr, "{}: {}\n", program_name(), tcbench::one_line(e.what()));
     return kExitFailure;
   } catch (const tcbench::Error& e) {
-    std::fprintf(stderr, "tcbench: %s\n", tcbench::one_line(e.what()).c_str());
+    fmt::print(stderr, "{}: {}\n", program_name(), tcbench::one_line(e.what()));
     return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tcbench: internal error: %s\n", tcbench::one_line(e.what()).c_str());
+    fmt::print(stderr, "{}: internal error: {}\n", program_name(), tcbench::one_line(e.what()));
     return kExitFailure;
   }
+}
+
+// "tcbench 0.1.0" for the stock program; a program that declared itself (tcbench/program.hpp) adds
+// the tcbench it is built on: "my-tcbench 1.2 (tcbench 0.1.0)".
+std::string version_text() {
+  const tcbench::ProgramInfo program = tcbench::program_info();
+  const std::string library = "tcbench " + std::string(tcbench::kVersion);
+  if (program == tcbench::ProgramInfo{"tcbench", std::string(tcbench::kVersion)}) return library;
+  return fmt::format("{} {} ({})", program.name, program.version, library);
 }
 
 }  // namespace
@@ -64,6 +73,7 @@ namespace tcbench {
 
 int main(int argc, char** argv) {
   using namespace tcbench::cli;
+  set_program_name(argc > 0 ? argv[0] : nullptr);
   // Before anything allocates much (a bad TCBENCH_MALLOC is an input error: one line, status 2).
   if (const int status = reporting_errors([] {
         (void)apply_allocation_settings();
@@ -75,9 +85,9 @@ int main(int argc, char** argv) {
   // A worker process of a sweep (sweep/worker.hpp), started by `run` as this same executable: after
   // the program's setup, so that it knows the program's systems and strategies.
   if (argc == 2 && argv[1] == kSweepWorkerFlag) return run_sweep_worker();
-  CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", "tcbench"};
+  CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", program_name()};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "tcbench " + std::string(kVersion));
+  app.set_version_flag("--version", version_text());
   const std::vector<std::pair<std::string, Runner>> verbs = {
       {"list", add_list_command(app)},       {"simulate", add_simulate_command(app)},
       {"horizon", add_horizon_command(app)}, {"train", add_train_command(app)},
@@ -94,7 +104,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tcbench: %s\n", parse_error_message(e, argc, argv, verbs).c_str());
+    fmt::print(stderr, "{}: {}\n", program_name(), parse_error_message(e, argc, argv, verbs));
     return kExitUsage;
   }
   return reporting_errors([&] {
@@ -106,6 +116,7 @@ int main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv, const std::function<void()>& setup) {
+  cli::set_program_name(argc > 0 ? argv[0] : nullptr);  // a failing setup's line names the program too
   const int status = reporting_errors([&] {
     if (setup) setup();
     return cli::kExitOk;

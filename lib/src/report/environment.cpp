@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -19,9 +20,11 @@
 #include <utility>
 
 #include "io/process.hpp"
+#include "report/executable_identity.hpp"
 #include "tcbench/allocation_settings.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/program.hpp"
 
 namespace tcbench {
 namespace {
@@ -125,13 +128,15 @@ void read_bool(const nlohmann::json& j, const char* key, bool& out) {
   out = it->get<bool>();
 }
 
+// A count in [0, max]; the default bound is what a count of threads or CPUs can be.
 template <typename Int>
-void read_int(const nlohmann::json& j, const char* key, Int& out) {
+void read_int(const nlohmann::json& j, const char* key, Int& out, long long max = 1'000'000'000) {
   const auto it = j.find(key);
   if (it == j.end()) return;
   if (!it->is_number_integer()) throw Error(fmt::format("'{}' must be an integer", key));
   const auto v = it->get<long long>();
-  if (v < 0 || v > 1'000'000'000) throw Error(fmt::format("'{}' must lie in [0, 1e9], got {}", key, v));
+  if (v < 0 || v > max)
+    throw Error(fmt::format("'{}' must lie in [0, {:g}], got {}", key, static_cast<double>(max), v));
   out = static_cast<Int>(v);
 }
 
@@ -187,7 +192,26 @@ Environment parse_environment(const nlohmann::json& j) {
   read_string(j, "timing_mode", e.timing_mode);
   read_strings(j, "backends", e.backends);
   read_string(j, "allocation", e.allocation);
+  read_string(j, "program", e.program);
+  read_string(j, "program_version", e.program_version);
+  read_string(j, "executable", e.executable);
+  read_int(j, "executable_size", e.executable_size, std::numeric_limits<long long>::max());
+  read_string(j, "executable_build_id", e.executable_build_id);
+  read_string(j, "executable_fnv1a64", e.executable_fnv1a64);
   return e;
+}
+
+// What ran: the program as it declared itself and the file it runs from (git_commit names only
+// tcbench's own tree, not a user's program).
+void add_program(Environment& e) {
+  const ProgramInfo program = program_info();
+  e.program = program.name;
+  e.program_version = program.version;
+  const detail::ExecutableIdentity exe = detail::this_executable();
+  e.executable = exe.path;
+  e.executable_size = exe.size;
+  e.executable_build_id = exe.build_id;
+  e.executable_fnv1a64 = exe.fnv1a64;
 }
 
 }  // namespace
@@ -257,6 +281,7 @@ Environment collect_environment(int threads, std::string timing_mode, const Envi
   e.threads = threads;
   e.timing_mode = std::move(timing_mode);
   e.allocation = allocation_settings();
+  add_program(e);
   return e;
 }
 
@@ -295,6 +320,12 @@ void to_json(nlohmann::json& j, const Environment& e) {
       {"timing_mode", e.timing_mode},
       {"backends", e.backends},
       {"allocation", e.allocation},
+      {"program", e.program},
+      {"program_version", e.program_version},
+      {"executable", e.executable},
+      {"executable_size", e.executable_size},
+      {"executable_build_id", e.executable_build_id},
+      {"executable_fnv1a64", e.executable_fnv1a64},
   };
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "report/report_sections.hpp"
 #include "tcbench/report/markdown.hpp"
@@ -55,6 +56,16 @@ std::string timing_sentence(const std::optional<Environment>& env) {
 
 MarkdownTable environment_table(const Environment& e) {
   MarkdownTable t({{"item"}, {"value"}});
+  // A user's program is not tcbench's commit: its name, version and file say what ran (older
+  // manifests record neither).
+  if (!e.program.empty()) t.add_row({"program", markdown_code(e.program + " " + e.program_version)});
+  if (!e.executable.empty()) {
+    // The file's name only: its directory is the machine's (environment.json has the whole path).
+    const std::string name = std::filesystem::path(e.executable).filename().string();
+    std::string exe = fmt::format("{} ({} bytes", markdown_code(name), e.executable_size);
+    if (!e.executable_build_id.empty()) exe += ", build id " + markdown_code(e.executable_build_id);
+    t.add_row({"executable", exe + ")"});
+  }
   std::string commit = code_or_na(e.git_commit);
   if (!e.git_commit.empty() && e.git_dirty) commit += " (with uncommitted changes)";
   t.add_row({"git commit", commit});

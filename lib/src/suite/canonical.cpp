@@ -44,6 +44,10 @@ std::string escape(std::string_view text, bool is_key) {
 
 std::string canonical_system(const std::string& name, const ParameterOverrides& params) {
   std::string out = fmt::format("system.name={}\n", escape(name, false));
+  // Only a declared version enters, so that the ids of the built-ins (which declare none) and of every
+  // suite written before versions could be declared stay as they were.
+  if (const std::string version = system_version(name); !version.empty())
+    out += fmt::format("system.version={}\n", escape(version, false));
   for (const auto& [key, value] : params) {  // std::map: sorted by name
     out += fmt::format("system.param.{}={}\n", escape(key, true), canonical_double(value));
   }
@@ -53,6 +57,8 @@ std::string canonical_system(const std::string& name, const ParameterOverrides& 
 std::string canonical_terminal(const std::string& name, const StrategyOptions& options,
                                const TerminalFile* file) {
   std::string out = fmt::format("terminal.name={}\n", escape(name, false));
+  if (const std::string version = strategy_version(name); !version.empty())
+    out += fmt::format("terminal.version={}\n", escape(version, false));
   for (const auto& [key, value] : options) {
     out += fmt::format("terminal.option.{}={}\n", escape(key, true), escape(value, false));
   }

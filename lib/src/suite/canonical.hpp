@@ -20,9 +20,11 @@ std::string canonical_vector(const VectorView& x);
 /// Escapes '\\', '\n', '\r' (and '=' when `is_key`) so that "key=value" lines are unambiguous.
 std::string escape(std::string_view text, bool is_key);
 
-/// "system.name=...\nsystem.param.K=V\n..." with the parameters in name order.
+/// "system.name=...\nsystem.param.K=V\n..." with the parameters in name order, and
+/// "system.version=V" after the name when the registered system declares a version (SystemInfo).
 std::string canonical_system(const std::string& name, const ParameterOverrides& params);
-/// "terminal.name=...\nterminal.option.K=V\n..." with the options in name order; for a cost read
+/// "terminal.name=...\nterminal.option.K=V\n..." with the options in name order (and
+/// "terminal.version=V" after the name when the strategy declares a version); for a cost read
 /// from a terminal file, then "terminal.cost=DIGEST" (TerminalFile::cost_digest).
 std::string canonical_terminal(const std::string& name, const StrategyOptions& options,
                                const TerminalFile* file = nullptr);

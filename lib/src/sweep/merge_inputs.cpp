@@ -43,7 +43,7 @@ MergeInput open_input(const std::string& dir) {
   return in;
 }
 
-// One tcbench version and one suite (the same scenarios, run on the same back ends).
+// One tcbench version, one program version and one suite (the same scenarios, on the same back ends).
 void check_same_origin(const std::vector<MergeInput>& inputs) {
   const MergeInput& first = inputs.front();
   for (const MergeInput& in : inputs) {
@@ -53,6 +53,10 @@ void check_same_origin(const std::vector<MergeInput>& inputs) {
       throw Error(
           fmt::format("{} was written by tcbench {}, {} by tcbench {}; merge shards of one tcbench version",
                       in.dir, b.tcbench_version, first.dir, a.tcbench_version));
+    }
+    if (b.program != a.program || b.program_version != a.program_version) {
+      throw Error(fmt::format("{} was written by {} {}, {} by {} {}; merge shards of one program version",
+                              in.dir, b.program, b.program_version, first.dir, a.program, a.program_version));
     }
     if (b.backend != a.backend) {
       const auto ran = [](const std::string& backend) {
@@ -185,6 +189,8 @@ std::string shard_gap(const MergeInput& in, int k, int count, const ShardProgres
 ShardRecord merged_record(const ShardRecord& input, int count, const MergedSuite& suite) {
   ShardRecord r;
   r.tcbench_version = input.tcbench_version;
+  r.program = input.program;
+  r.program_version = input.program_version;
   r.suite_digest = input.suite_digest;
   r.backend = input.backend;
   r.shard_count = count;

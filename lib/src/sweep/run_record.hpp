@@ -19,4 +19,9 @@ void write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
                       const std::vector<Scenario>& all, const std::vector<SearchGroup>& searches,
                       const SweepOptions& options, const KnownOutcomes& known, std::string_view state);
 
+/// --resume: throws tcbench::Error with one line when DIR/shard.json says that another program, another
+/// version of it (tcbench/program.hpp) or another tcbench wrote DIR, whose rows would then mix with this
+/// run's. A directory without a record (a tcbench older than shard.json) passes.
+void check_resumable_record(const std::filesystem::path& dir);
+
 }  // namespace tcbench::detail

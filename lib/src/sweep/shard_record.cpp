@@ -81,6 +81,8 @@ ShardRecord record_of(const nlohmann::json& j) {
                     r.format, ShardRecord::kFormat));
   }
   r.tcbench_version = j.at("tcbench_version").get<std::string>();
+  r.program = j.value("program", std::string());
+  r.program_version = j.value("program_version", std::string());
   r.suite_digest = j.at("suite_digest").get<std::string>();
   r.backend = j.value("backend", std::string());
   r.shard_count = j.at("shard_count").get<int>();
@@ -151,6 +153,8 @@ ShardProgress shard_progress(const ShardContents& contents, const KnownOutcomes&
 void write_shard_record(const std::string& dir, const ShardRecord& r) {
   nlohmann::json j = {{"format", r.format},
                       {"tcbench_version", r.tcbench_version},
+                      {"program", r.program},
+                      {"program_version", r.program_version},
                       {"suite_digest", r.suite_digest},
                       {"backend", r.backend},
                       {"shard_count", r.shard_count},

@@ -178,12 +178,16 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   SweepSummary summary;
   SweepContext c{spec, options, observer, fs::path(options.out_dir), max_state_dim(spec), {}, nullptr,
                  {},   {},      {}};
+  // Timing mode measures solves one at a time in this process; otherwise Ipopt solves in workers, the
+  // first of which must know this program's systems and strategies: checked before DIR is touched.
+  detail::SolveDispatch solves(c, !options.timing);
   const std::string results_path = (c.dir / "results.csv").string();
   detail::OutputDirectory out_dir(c.dir);  // locked before anything in DIR is read or changed
   if (!options.resume && fs::exists(results_path) && fs::file_size(results_path) > 0) {
     throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
                             results_path));
   }
+  if (options.resume) detail::check_resumable_record(c.dir);
   const std::vector<SearchGroup> searches = plan_searches(spec, all);
   const ShardPlan plan(all, searches, options.shard_count);
   const std::vector<Scenario> shard = plan.scenarios(options.shard_index);
@@ -233,8 +237,6 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
 
   if (observer) observer->on_start(todo.size(), summary.skipped, my_searches.size());
   tbb::task_arena arena(summary.threads);
-  // Timing mode measures solves one at a time in this process; otherwise Ipopt solves in workers.
-  detail::SolveDispatch solves(c, !options.timing);
   if (solves.has_workers()) summary.worker_processes = summary.threads;
   const detail::References refs(needing_references(todo, my_searches), c, arena, solves);
   detail::LoopCounts counts;

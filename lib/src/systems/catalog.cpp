@@ -1,7 +1,6 @@
 #include "tcbench/systems/catalog.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include "named_registry.hpp"
 #include "systems/models.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/spelling.hpp"
 
 namespace tcbench {
 namespace {
@@ -116,6 +116,10 @@ void check_info(const SystemInfo& info, const std::vector<Entry>& registered) {
     if (e.info.name == info.name)
       throw Error(fmt::format("register_system: '{}' is already registered", info.name));
   }
+  if (!info.version.empty() && !detail::is_version_text(info.version)) {
+    throw Error(fmt::format("register_system: system '{}': the version '{}' must be of [A-Za-z0-9_.+-]",
+                            info.name, info.version));
+  }
   std::set<std::string> names;
   for (const auto& p : info.parameters) {
     if (p.name.empty())
@@ -145,8 +149,8 @@ ResolvedParameters resolve(const SystemInfo& info, const ParameterOverrides& ove
   }
   for (const auto& [key, value] : overrides) {
     if (!resolved.contains(key)) {
-      throw Error(fmt::format("system '{}' has no parameter '{}' (valid: {})", info.name, key,
-                              fmt::join(valid, ", ")));
+      throw Error(fmt::format("system '{}' has no parameter '{}'{}", info.name, key,
+                              valid.empty() ? std::string(" (it has none)") : name_hint(key, valid)));
     }
     resolved[key] = value;
   }
@@ -173,11 +177,13 @@ std::optional<SystemInfo> find_system(const std::string& name) {
   return std::nullopt;
 }
 
+std::string system_version(const std::string& name) { return registry().version(name); }
+
 namespace {
 
 Entry find_entry(const std::string& name) {
   if (auto e = registry().find(name)) return std::move(*e);
-  throw Error(fmt::format("unknown system '{}' (valid: {})", name, fmt::join(system_names(), ", ")));
+  throw Error(fmt::format("unknown system '{}'{}", name, name_hint(name, system_names())));
 }
 
 }  // namespace

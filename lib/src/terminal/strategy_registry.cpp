@@ -1,11 +1,11 @@
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <set>
 
 #include "named_registry.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/spelling.hpp"
 #include "tcbench/terminal/adp_policy_iteration.hpp"
 #include "tcbench/terminal/approximate_value_iteration.hpp"
 #include "tcbench/terminal/lqr_finite_tail_strategy.hpp"
@@ -42,6 +42,10 @@ void check_entry(const Entry& e, const std::vector<Entry>& registered) {
   for (const auto& r : registered) {
     if (r.info.name == name) throw Error(fmt::format("register_strategy: '{}' is already registered", name));
   }
+  if (!e.info.version.empty() && !detail::is_version_text(e.info.version)) {
+    throw Error(fmt::format("register_strategy: strategy '{}': the version '{}' must be of [A-Za-z0-9_.+-]",
+                            name, e.info.version));
+  }
   std::set<std::string> options;
   for (const auto& o : e.info.options) {
     if (o.name.empty())
@@ -77,13 +81,14 @@ std::vector<StrategyInfo> strategy_catalog() { return registry().infos(); }
 
 std::vector<std::string> strategy_names() { return registry().names(); }
 
+std::string strategy_version(const std::string& name) { return registry().version(name); }
+
 namespace {
 
 Entry find_entry(const std::string& name) {
   auto e = registry().find(name);
   if (!e) {
-    throw Error(
-        fmt::format("unknown terminal strategy '{}' (valid: {})", name, fmt::join(strategy_names(), ", ")));
+    throw Error(fmt::format("unknown terminal strategy '{}'{}", name, name_hint(name, strategy_names())));
   }
   return std::move(*e);
 }

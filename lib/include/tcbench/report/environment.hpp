@@ -23,7 +23,14 @@
 ///     worker_processes, jobs_chosen_by, cpu_limits: set by the sweeper after collection.
 ///   * backends: left empty; the sweeper sets the OCP back ends of the run's solver profiles.
 ///   * allocation: allocation_settings() (tcbench/allocation_settings.hpp), what this process applied.
+///   * program, program_version: program_info() (tcbench/program.hpp), what the running program
+///     declared ("tcbench" and tcbench's version for the stock one).
+///   * executable, executable_size, executable_build_id, executable_fnv1a64: the running file
+///     (/proc/self/exe): its path, its size in bytes, the NT_GNU_BUILD_ID note the linker wrote (hex,
+///     as `readelf -n` prints it; empty without one) and FNV-1a 64 over its bytes (16 hex digits), so
+///     that a user's program, which git_commit does not describe, is named by its own file.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -65,6 +72,14 @@ struct Environment {
   std::vector<std::string> backends;
   /// The malloc settings of the run (allocation_settings.hpp); empty in manifests of older runs.
   std::string allocation;
+  /// The program as it declared itself (tcbench/program.hpp); empty in manifests of older runs.
+  std::string program;
+  std::string program_version;
+  /// The executable that ran (see the file comment); empty (0) in manifests of older runs.
+  std::string executable;
+  std::uint64_t executable_size = 0;
+  std::string executable_build_id;
+  std::string executable_fnv1a64;
 
   friend bool operator==(const Environment&, const Environment&) = default;
 };

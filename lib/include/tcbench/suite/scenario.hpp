@@ -5,7 +5,8 @@
 ///
 /// Ids. scenario_id() is the FNV-1a 64-bit hash, printed as 16 lower-case hex digits, of the
 /// scenario's canonical text (scenario_canonical_text): the system name and ALL its parameters
-/// (catalog defaults filled in, sorted by name), the strategy name and all its options (likewise),
+/// (catalog defaults filled in, sorted by name) and its registered version if it declares one, the
+/// strategy name, its version if it declares one, and all its options (likewise),
 /// the horizon, x0 printed with round-trip precision, the closed-loop settings, the reference
 /// horizon and every field of the solver profile (Ipopt pass-through options sorted); for a cost read
 /// from a terminal file also the digest of the numbers that define it (not the file's name). Labels, file

@@ -1,7 +1,7 @@
 #pragma once
 /// \file sweep/shard_record.hpp
 /// The provenance record of an output directory, DIR/shard.json (docs/metrics.md): which suite it
-/// belongs to (a content digest), which shards of it it holds, the tcbench that wrote it, and how
+/// belongs to (a content digest), which shards of it it holds, the tcbench and program that wrote it, and how
 /// many of the scenarios and search groups those shards must hold are there. `tcbench run` writes it
 /// when it starts (state "running") and again when it ends; `tcbench merge` checks its inputs by it
 /// and writes one for the merged directory.
@@ -63,6 +63,11 @@ struct ShardRecord {
   static constexpr int kFormat = 1;
   int format = kFormat;
   std::string tcbench_version;  ///< tcbench/version.hpp of the writer
+  /// The program that ran the suite, as it declared itself (tcbench/program.hpp); both empty in the
+  /// records of older runs. `tcbench run --resume` refuses a directory of another program or version
+  /// (docs/robustness.md), `tcbench merge` shards of different ones.
+  std::string program;
+  std::string program_version;
   std::string suite_digest;
   /// The back end every profile was moved to by `tcbench run --backend` (empty: the suite's own), so
   /// that the suite copy expands to the scenarios that ran.

@@ -35,6 +35,11 @@ struct SystemInfo {
   std::string name;
   std::string description;
   std::vector<ParameterInfo> parameters;
+  /// The version of the model's code, e.g. "1.2" (of [A-Za-z0-9_.+-]); empty for none (the built-ins).
+  /// A non-empty version enters the ids of every scenario on this system (suite/scenario.hpp): rows of
+  /// an older model then do not count as rows of this one, and `tcbench run --resume` refuses a directory
+  /// that holds them. Raise it when the dynamics, cost or boxes change.
+  std::string version = {};
 };
 
 using ParameterOverrides = std::map<std::string, double>;
@@ -52,7 +57,8 @@ using SystemFactory = std::function<Problem(const ResolvedParameters&)>;
 
 /// Adds a problem to the registry. Thread-safe. Throws tcbench::Error when the name is empty, not of
 /// [A-Za-z0-9_.-], or already registered, when a parameter name is empty or repeated, or when a
-/// default is not finite or not of its own kind; nothing is registered then.
+/// default is not finite or not of its own kind, or when the version is neither empty nor of
+/// [A-Za-z0-9_.+-]; nothing is registered then.
 void register_system(SystemInfo info, SystemFactory make);
 
 /// The parameters as a System echoes them in reports (System::parameters), in name order.
@@ -64,6 +70,8 @@ std::vector<SystemInfo> system_catalog();
 std::vector<std::string> system_names();
 /// The registered problem of that name, or nothing.
 std::optional<SystemInfo> find_system(const std::string& name);
+/// SystemInfo::version of the registered problem of that name; "" when it has none or is unknown.
+std::string system_version(const std::string& name);
 
 /// Builds a problem by name with parameter overrides. Throws tcbench::Error on an unknown name,
 /// an unknown parameter, or a parameter value outside its valid range.

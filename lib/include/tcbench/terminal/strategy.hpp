@@ -53,6 +53,10 @@ struct StrategyInfo {
   std::string name;
   std::string description;
   std::vector<OptionInfo> options;
+  /// The version of the strategy's code, e.g. "1.2" (of [A-Za-z0-9_.+-]); empty for none (the
+  /// built-ins). A non-empty version enters the ids of every scenario of this strategy
+  /// (suite/scenario.hpp), as SystemInfo::version does for a system. Raise it when training changes.
+  std::string version = {};
 };
 
 class Strategy {
@@ -73,13 +77,15 @@ using StrategyFactory = std::function<std::unique_ptr<Strategy>(const StrategyOp
 /// `tcbench list`, certificates and reports know it like a built-in. `codec` (optional) lets its
 /// trained costs be saved and loaded (terminal/cost_codec.hpp). Thread-safe. Throws tcbench::Error,
 /// registering nothing, when the name is empty, not of [A-Za-z0-9_.-] or taken, when an option name
-/// is empty or repeated, when the factory refuses the declared defaults, or when the codec has only
-/// one of its two functions.
+/// is empty or repeated, when the factory refuses the declared defaults, when the codec has only
+/// one of its two functions, or when the version is neither empty nor of [A-Za-z0-9_.+-].
 void register_strategy(StrategyInfo info, StrategyFactory make, TerminalCostCodec codec = {});
 
 /// All registered strategies: the built-ins in a fixed order, then the user's in registration order.
 std::vector<StrategyInfo> strategy_catalog();
 std::vector<std::string> strategy_names();
+/// StrategyInfo::version of the registered strategy of that name; "" when it has none or is unknown.
+std::string strategy_version(const std::string& name);
 
 /// Creates a strategy by name. Throws tcbench::Error on an unknown name, an unknown option key
 /// (with the valid keys) or an option value of the wrong type or range.

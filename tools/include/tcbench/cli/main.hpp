@@ -6,7 +6,13 @@
 /// `train`, `run`, `merge`, `compare` and `horizon` know its names like the built-ins. The stock
 /// `tcbench` executable is TCBENCH_MAIN() alone; docs/extending.md walks through a user's program.
 ///
-/// Exit codes: 0 ok, 1 failure, 2 usage or input error (one line on stderr, "tcbench: message").
+/// The setup function runs for every verb and in the sweep's worker processes (sweep/worker.hpp), which
+/// `run` checks before its first scenario: register everything there, not only for some verbs. It is
+/// also where a program declares its name and version (tcbench::declare_program, tcbench/program.hpp),
+/// which its output directories record.
+///
+/// Exit codes: 0 ok, 1 failure, 2 usage or input error (one line on stderr, "PROGRAM: message", PROGRAM
+/// the file name of argv[0]: "tcbench: ..." for the stock binary).
 
 #include <functional>
 
@@ -17,7 +23,7 @@ int main(int argc, char** argv);
 
 /// The same after `setup()` (the program's registrations), which runs under the same error handling:
 /// a registration that throws tcbench::Error (a duplicate or empty name, a bad option table) prints
-/// "tcbench: message" and returns 2 before any verb runs.
+/// "PROGRAM: message" and returns 2 before any verb runs.
 int main(int argc, char** argv, const std::function<void()>& setup);
 
 }  // namespace tcbench
