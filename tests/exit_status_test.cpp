@@ -6,6 +6,7 @@
 // its environment variables so that the very scenarios that failed can succeed on the rerun.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -22,6 +23,8 @@ namespace {
 using test::run_command;
 
 std::string faulty_binary() { return TCBENCH_FAULTY_BINARY; }
+// What its messages start with: the file name it runs as (tcbench's own are "tcbench: ...").
+std::string faulty_name() { return std::filesystem::path(faulty_binary()).filename().string(); }
 
 // The last line of a command's output: what a CI log shows at its end.
 std::string last_line(const std::string& out) {
@@ -105,11 +108,12 @@ class ExitStatus : public ::testing::Test {
   [[nodiscard]] std::string dir(const std::string& name) const { return tmp_ / name; }
   // The last line of a `run` into `out` whose rows hold `errors` + `crashed` rows without a result.
   [[nodiscard]] std::string counted(int rows, int errors, int crashed, const std::string& out = "out") const {
-    return "tcbench: " + std::to_string(errors + crashed) + " of " + std::to_string(rows) +
+    return faulty_name() + ": " + std::to_string(errors + crashed) + " of " + std::to_string(rows) +
            " scenarios did not run to a result: " + std::to_string(errors) + " error, " +
            std::to_string(crashed) + " crashed (see " + dir(out) +
-           "/results.csv, status and message); rerun them with: tcbench run " + suite_ + " --out " +
-           dir(out) + " --resume";
+           "/results.csv, status and message); rerun "
+           "them with: " +
+           faulty_name() + " run " + suite_ + " --out " + dir(out) + " --resume";
   }
 
   test::TempDir tmp_;
@@ -148,9 +152,9 @@ TEST_F(ExitStatus, AKilledWorkerExitsThreeAndResumeRerunsItsRows) {
                                   /*merge_stderr=*/true);
   EXPECT_EQ(merged.exit_code, 3) << merged.out;
   EXPECT_EQ(last_line(merged.out),
-            "tcbench: 2 of 4 scenarios did not run to a result: 0 error, 2 crashed (see " + dir("merged") +
-                "/results.csv, status and message); rerun them with tcbench run --resume "
-                "in their shard's directory, then merge again")
+            faulty_name() + ": 2 of 4 scenarios did not run to a result: 0 error, 2 crashed (see " +
+                dir("merged") + "/results.csv, status and message); rerun them with " + faulty_name() +
+                " run --resume in their shard's directory, then merge again")
       << merged.out;
 
   // --keep-failed: the rows stay as finished ones, the file as it was, and the status still tells.
@@ -215,37 +219,49 @@ TEST_F(ExitStatus, AKillDuringTheRerunLosesNoRow) {
 }
 
 // A user's program whose workers lack its registrations (the 84 `error` rows that exited 0):
-// a strategy unknown there fails the closed loop, a system unknown there fails its V_inf solve too.
-TEST_F(ExitStatus, WorkersWithoutTheRegistrationsGiveErrorRowsAndExitThree) {
+// the first worker says what it knows, and the sweep stops before its first scenario with one line
+// naming what the workers lack and how to register for every mode. Nothing is created, an existing
+// directory stays as it was, and a back end without workers runs as before.
+TEST_F(ExitStatus, WorkersWithoutTheRegistrationsStopTheSweepBeforeItsFirstScenario) {
   const std::string integrator = "[[system]]\nname = \"faulty-integrator\"\ninitial_states = [[1, 0]]\n";
   write_suite(suite(
       "unregistered",
       kOrbital + integrator + kLqr + "[[terminal]]\nname = \"faulty\"\noptions = { fault = \"abort\" }\n"));
-  const auto first = run("FAULTY_TCBENCH_WORKERS_UNREGISTERED=1", "");
-  ASSERT_EQ(first.exit_code, 3) << first.out;
-  EXPECT_EQ(last_line(first.out), counted(4, 3, 0)) << first.out;
-  const Rows rows = rows_of(dir("out"));
-  ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows.at("orbital/lqr#0").at("status"), "converged") << rows.at("orbital/lqr#0").at("message");
-  EXPECT_EQ(rows.at("orbital/faulty#0").at("status"), "error");
-  EXPECT_NE(rows.at("orbital/faulty#0").at("message").find("faulty"), std::string::npos);
-  for (const char* terminal : {"lqr", "faulty"}) {
-    const auto& row = rows.at(std::string("faulty-integrator/") + terminal + "#0");
-    EXPECT_EQ(row.at("status"), "error") << terminal;
-    EXPECT_EQ(row.at("message").rfind("reference V_inf not computed: ", 0), 0u) << row.at("message");
-    EXPECT_NE(row.at("message").find("faulty-integrator"), std::string::npos) << row.at("message");
-  }
+  const std::string how =
+      ": register every system and strategy in the setup function of TCBENCH_MAIN(setup), which runs for "
+      "every verb and in the worker processes, not only for some verbs; nothing was run\n";
+  const auto lacking = run("FAULTY_TCBENCH_WORKERS_UNREGISTERED=1", "");
+  EXPECT_EQ(lacking.exit_code, 2) << lacking.out;
+  EXPECT_EQ(lacking.out, faulty_name() +
+                             ": the sweep's worker processes lack system 'faulty-integrator' and strategy "
+                             "'faulty', which this program registered" +
+                             how);
+  EXPECT_FALSE(std::filesystem::exists(dir("out")));
+  const auto differing = run("FAULTY_TCBENCH_WORKERS_DIFFER=1", "");
+  EXPECT_EQ(differing.exit_code, 2) << differing.out;
+  EXPECT_EQ(differing.out, faulty_name() +
+                               ": the sweep's worker processes declare strategy 'faulty' differently from "
+                               "this program (parameters, options or version)" +
+                               how);
+  EXPECT_FALSE(std::filesystem::exists(dir("out")));
 
-  // With the registrations (and the fault off), --resume runs the three again, V_inf solves included.
-  const auto resumed = run("FAULTY_TCBENCH_FAULT=none", "--resume");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
-  const Rows fixed = rows_of(dir("out"));
-  ASSERT_EQ(fixed.size(), 4u);
-  EXPECT_EQ(fixed.at("orbital/lqr#0"), rows.at("orbital/lqr#0"));
-  for (const auto& [key, row] : fixed) {
-    EXPECT_NE(row.at("status"), "error") << key << ": " << row.at("message");
-    EXPECT_NE(row.at("v_inf"), "") << key;
-  }
+  // With the registrations (and the fault off) the suite runs; a --resume whose workers lack them
+  // changes nothing in the directory.
+  const auto fixed = run("FAULTY_TCBENCH_FAULT=none", "");
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.out;
+  const std::string results = text_of(dir("out") + "/results.csv");
+  const std::string record = text_of(dir("out") + "/shard.json");
+  const auto resumed = run("FAULTY_TCBENCH_WORKERS_UNREGISTERED=1", "--resume");
+  EXPECT_EQ(resumed.exit_code, 2) << resumed.out;
+  EXPECT_EQ(text_of(dir("out") + "/results.csv"), results);
+  EXPECT_EQ(text_of(dir("out") + "/shard.json"), record);
+  for (const auto& [key, row] : rows_of(dir("out"))) EXPECT_EQ(row.at("status"), "converged") << key;
+
+  // The Riccati back end solves in this process's threads: no workers to disagree.
+  const auto threads =
+      run("FAULTY_TCBENCH_WORKERS_UNREGISTERED=1 FAULTY_TCBENCH_FAULT=none", "--backend riccati", "threads");
+  EXPECT_EQ(threads.exit_code, 0) << threads.out;
+  EXPECT_EQ(rows_of(dir("threads")).size(), 4u);
 }
 
 // A search takes a crashed loop as one that did not converge; after --resume reruns it, the search

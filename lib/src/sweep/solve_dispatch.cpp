@@ -8,6 +8,7 @@
 
 #include "sweep/executor.hpp"
 #include "sweep/scenario_row.hpp"
+#include "sweep/worker_handshake.hpp"
 #include "sweep/worker_protocol.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -52,7 +53,35 @@ SolveDispatch::SolveDispatch(SweepContext& c, bool use_workers) : c_(c) {
     const SolverProfile* p = c.spec.find_solver_profile(name);
     return (p != nullptr ? p->settings.backend : kDefaultOcpBackend) == OcpBackend::kIpopt;
   });
-  if (use_workers && any_ipopt) command_ = c.options.worker_command;
+  if (!use_workers || !any_ipopt || c.options.worker_command.empty()) return;
+  command_ = c.options.worker_command;
+  registrations_ = registrations_json();
+  idle_.push_back(start_worker());
+}
+
+std::unique_ptr<WorkerProcess> SolveDispatch::start_worker() const {
+  auto w = std::make_unique<WorkerProcess>(command_);
+  // A worker says what it knows right after the program's setup, which may load data: a minute is
+  // ample, and a worker that hangs there must not hang the sweep.
+  constexpr double kHelloTimeout_s = 60.0;
+  const std::optional<std::string> hello = w->receive(kHelloTimeout_s);
+  if (!hello)
+    throw Error(fmt::format("{} before it said which systems and strategies it knows", w->failure()));
+  json message;
+  try {
+    message = json::parse(*hello);
+  } catch (const json::exception&) {
+    // not JSON: refused below, as any other line that is no hello
+  }
+  if (!message.is_object() || !message.contains(kHelloKey)) {
+    throw Error(
+        fmt::format("worker process {} ({}) did not say which systems and strategies it knows: is it "
+                    "a tcbench program in worker mode?",
+                    w->pid(), command_.front()));
+  }
+  if (std::string mismatch = registrations_mismatch(registrations_, message.at(kHelloKey)); !mismatch.empty())
+    throw Error(mismatch);
+  return w;
 }
 
 bool SolveDispatch::in_worker(const Scenario& s) const {
@@ -70,7 +99,7 @@ std::optional<json> SolveDispatch::call(const Scenario& s, json job, double time
     }
   }
   try {
-    if (!w) w = std::make_unique<WorkerProcess>(command_);
+    if (!w) w = start_worker();
   } catch (const Error& e) {
     failure = e.what();
     count_crash(s, failure);

@@ -54,7 +54,10 @@ struct ReferenceAnswer {
 
 class SolveDispatch {
  public:
-  /// Worker processes when `use_workers` and the context's options give a worker command.
+  /// Worker processes when `use_workers` and the context's options give a worker command: then the
+  /// first one starts here and must know every system and strategy this process registered
+  /// (sweep/worker_handshake.hpp). Throws tcbench::Error with one line when it does not, or when it
+  /// ends before it says what it knows: construct this before the sweep changes anything.
   SolveDispatch(SweepContext& c, bool use_workers);
 
   /// V_inf of the scenario's initial state.
@@ -80,9 +83,13 @@ class SolveDispatch {
   std::optional<nlohmann::json> call(const Scenario& s, nlohmann::json job, double timeout_s,
                                      std::string& failure, const TrainedTerminal* trained);
   void count_crash(const Scenario& s, const std::string& failure);
+  // A new worker that said what it knows and knows what this process does; throws tcbench::Error
+  // saying why not.
+  std::unique_ptr<WorkerProcess> start_worker() const;
 
   SweepContext& c_;
   std::vector<std::string> command_;
+  nlohmann::json registrations_;  // this process's, which every worker must match
   ThreadSolvers solvers_;
   std::mutex idle_mutex_;
   std::vector<std::unique_ptr<WorkerProcess>> idle_;

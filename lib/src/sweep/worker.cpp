@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "sweep/scenario_row.hpp"
+#include "sweep/worker_handshake.hpp"
 #include "sweep/worker_protocol.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/ocp/ocp_solver.hpp"
@@ -83,6 +84,9 @@ std::vector<std::string> self_worker_command() { return {"/proc/self/exe", std::
 
 int run_sweep_worker() {
   watch_the_sweep();
+  // First, unasked: what this process knows, which the sweep compares with its own registries.
+  if (!detail::send_line(kSocket, detail::message_text({{detail::kHelloKey, detail::registrations_json()}})))
+    return 0;
   WorkerState state;
   std::string buffer;
   char chunk[65536];

@@ -121,6 +121,11 @@ std::optional<std::string> WorkerProcess::call(const std::string& request, doubl
     reap("");
     return std::nullopt;
   }
+  return receive(timeout_s);
+}
+
+std::optional<std::string> WorkerProcess::receive(double timeout_s) {
+  if (!alive()) return std::nullopt;
   using Clock = std::chrono::steady_clock;
   const bool limited = std::isfinite(timeout_s);
   const auto deadline = limited ? Clock::now() + std::chrono::duration_cast<Clock::duration>(

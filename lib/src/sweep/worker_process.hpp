@@ -32,6 +32,8 @@ class WorkerProcess {
   /// Sends one line and waits for the answer line, at most `timeout_s` seconds (infinity: no limit).
   /// Nothing when the worker died, or ran out of time and was killed: failure() says which.
   std::optional<std::string> call(const std::string& request, double timeout_s);
+  /// Waits for the next line the worker sends unasked (its first, sweep/worker_handshake.hpp), as call().
+  std::optional<std::string> receive(double timeout_s);
   /// How the worker ended, e.g. "worker process 123 was killed by signal 6 (Aborted)".
   [[nodiscard]] const std::string& failure() const { return failure_; }
   [[nodiscard]] bool alive() const { return failure_.empty(); }
