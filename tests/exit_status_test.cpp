@@ -218,7 +218,7 @@ TEST_F(ExitStatus, AKillDuringTheRerunLosesNoRow) {
   EXPECT_EQ(rows_of(dir("out")).size(), 4u);
 }
 
-// A user's program whose workers lack its registrations (the 84 `error` rows that exited 0):
+// A user's program whose workers lack its registrations (the 84 `error` rows):
 // the first worker says what it knows, and the sweep stops before its first scenario with one line
 // naming what the workers lack and how to register for every mode. Nothing is created, an existing
 // directory stays as it was, and a back end without workers runs as before.
