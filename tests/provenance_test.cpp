@@ -124,6 +124,19 @@ TEST_F(Provenance, ResumeRefusesADirectoryOfAnotherProgramVersion) {
   EXPECT_EQ(read_file_text(dir("out") + "/results.csv").value(), results);
 }
 
+// Shards of one suite that two versions of the program ran are not one run: merge refuses them.
+TEST_F(Provenance, MergeRefusesShardsOfDifferentProgramVersions) {
+  ASSERT_EQ(run("FAULTY_TCBENCH_VERSION=1.0", "a", "--shard 1/2").exit_code, 0);
+  ASSERT_EQ(run("FAULTY_TCBENCH_VERSION=1.1", "b", "--shard 2/2").exit_code, 0);
+  const auto merged =
+      run_command(faulty_binary() + " merge " + dir("a") + " " + dir("b") + " --out " + dir("merged"),
+                  /*merge_stderr=*/true);
+  EXPECT_EQ(merged.exit_code, 2) << merged.out;
+  EXPECT_EQ(merged.out, faulty_name() + ": " + dir("b") + " was written by faulty_tcbench 1.1, " + dir("a") +
+                            " by faulty_tcbench 1.0; merge shards of one program version\n");
+  EXPECT_FALSE(fs::exists(dir("merged")));
+}
+
 TEST_F(Provenance, ASystemsDeclaredVersionEntersTheIdsOfItsScenariosOnly) {
   ASSERT_EQ(run("", "none").exit_code, 0);
   ASSERT_EQ(run("FAULTY_TCBENCH_SYSTEM_VERSION=2", "two").exit_code, 0);
