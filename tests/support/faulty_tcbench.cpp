@@ -15,8 +15,8 @@
 //   FAULTY_TCBENCH_WORKERS_DIFFER=1   worker processes register "faulty" with another version than the
 //       parent, like a setup whose registrations depend on the mode: the sweep refuses to start
 //   FAULTY_TCBENCH_VERSION=V   the program declares itself as "faulty_tcbench" version V
-//   (tcbench/program.hpp) FAULTY_TCBENCH_SYSTEM_VERSION=V   "faulty-integrator" declares version V (it enters
-//   scenario ids)
+//       (tcbench/program.hpp)
+//   FAULTY_TCBENCH_SYSTEM_VERSION=V   "faulty-integrator" declares version V (it enters scenario ids)
 // Where no fault strikes the cost is x'Px with the LQR's P, a cost whose loops converge.
 #include <fcntl.h>
 #include <unistd.h>
