@@ -21,6 +21,7 @@ ReferenceResult infinite_horizon_cost(const Problem& problem, OcpSolver& solver,
   r.status = sol.status;
   r.iterations = sol.iterations;
   r.wall_time_s = sol.wall_time_s;
+  if (!is_usable(sol.status) && sol.non_finite) r.non_finite = describe(*sol.non_finite);
   if (sol.x.cols() > 0) {
     r.v_inf = sol.objective;
     r.terminal_state_norm = sol.x.col(sol.x.cols() - 1).norm();

@@ -24,6 +24,9 @@ struct ReferenceResult {
   double wall_time_s = 0.0;
   /// ||x_N|| of the reference trajectory: small means the tail is in the LQR region.
   double terminal_state_norm = 0.0;
+  /// When the solve failed and met a non-finite value of the model: describe() of the first one
+  /// (tcbench/non_finite.hpp); empty otherwise.
+  std::string non_finite;
 };
 
 ReferenceResult infinite_horizon_cost(const Problem& problem, OcpSolver& solver, const VectorView& x0,

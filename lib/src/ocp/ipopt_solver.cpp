@@ -13,6 +13,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "ocp/non_finite_probe.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/ocp/mumps_lock.hpp"
 #include "tcbench/spelling.hpp"
@@ -98,12 +99,15 @@ class OcpTnlp final : public Ipopt::TNLP {
     terminal_ = terminal;
     x0_ = x0;
     warm_ = warm;
+    non_finite_.reset();
   }
 
   [[nodiscard]] int num_variables() const { return N_ * nb_; }
   [[nodiscard]] int num_constraints() const { return N_ * nx_; }
   [[nodiscard]] const PrimalDual& result() const { return result_; }
   [[nodiscard]] double objective() const { return objective_; }
+  /// The first non-finite value an evaluation of this solve met (tcbench/non_finite.hpp).
+  [[nodiscard]] const std::optional<NonFiniteValue>& non_finite() const { return non_finite_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = num_variables();
@@ -164,7 +168,8 @@ class OcpTnlp final : public Ipopt::TNLP {
     for (int k = 1; k < N_; ++k) total += cost.value(x_at(z, k), u_at(z, k));
     total += terminal_->value(x_at(z, N_));
     obj = total;
-    return std::isfinite(obj);
+    return finite_or_noted(std::isfinite(obj), z, nullptr,
+                           bit(ModelFunction::kStageCost) | bit(ModelFunction::kTerminalCost));
   }
 
   bool eval_grad_f(Index n, const Number* z, bool, Number* grad) override {
@@ -175,7 +180,8 @@ class OcpTnlp final : public Ipopt::TNLP {
       cost.gradient(x_at(z, k), u_at(z, k), g.segment(x_index(k), nx_), g.segment(u_index(k), nu_));
     }
     terminal_->gradient(x_at(z, N_), g.segment(x_index(N_), nx_));
-    return g.allFinite();
+    return finite_or_noted(g.allFinite(), z, nullptr,
+                           bit(ModelFunction::kStageCost) | bit(ModelFunction::kTerminalGradient));
   }
 
   bool eval_g(Index, const Number* z, bool, Index m, Number* g) override {
@@ -185,7 +191,7 @@ class OcpTnlp final : public Ipopt::TNLP {
       sys.step(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), x_next_);
       out.segment(k * nx_, nx_) = x_next_ - x_at(z, k + 1);
     }
-    return out.allFinite();
+    return finite_or_noted(out.allFinite(), z, nullptr, bit(ModelFunction::kDynamics));
   }
 
   bool eval_jac_g(Index, const Number* z, bool, Index, Index, Index* rows, Index* cols,
@@ -215,6 +221,10 @@ class OcpTnlp final : public Ipopt::TNLP {
         values[e++] = -1.0;
       }
     }
+    // Ipopt does not test derivatives itself (check_derivatives_for_naninf is off): a non-finite one
+    // shows up later as a failed step. Noted only; the return value stays what Ipopt always got.
+    (void)finite_or_noted(Eigen::Map<const Vector>(values, e).allFinite(), z, nullptr,
+                          bit(ModelFunction::kJacobian));
     return true;
   }
 
@@ -244,6 +254,8 @@ class OcpTnlp final : public Ipopt::TNLP {
     terminal_->hessian(x_at(z, N_), Hf_);
     Hf_ *= sigma;
     lower_triangle_values(Hf_, values, e);
+    (void)finite_or_noted(Eigen::Map<const Vector>(values, e).allFinite(), z, lambda,
+                          bit(ModelFunction::kLambdaHessian) | bit(ModelFunction::kTerminalHessian));
     return true;
   }
 
@@ -280,6 +292,24 @@ class OcpTnlp final : public Ipopt::TNLP {
   Eigen::Map<const Vector> u_at(const Number* z, int k) const { return {z + u_index(k), nu_}; }
   Eigen::Map<const Vector> x_at(const Number* z, int k) const { return {z + x_index(k), nx_}; }
 
+  // `finite`; when false, remembers the first non-finite value among `which` at z (and the multipliers
+  // `lambda` of the dynamics, for the Hessian), unless this solve met one before.
+  bool finite_or_noted(bool finite, const Number* z, const Number* lambda, ModelFunctions which) {
+    if (finite || non_finite_) return finite;
+    non_finite_ = detail::first_non_finite_in_ocp(
+        *problem_, *terminal_, N_,
+        [&](int k) {
+          detail::OcpPoint p;
+          p.x = k == 0 ? x0_ : Vector(x_at(z, k));
+          if (k == N_) return p;
+          p.u = u_at(z, k);
+          if (lambda != nullptr) p.lambda = Eigen::Map<const Vector>(lambda + k * nx_, nx_);
+          return p;
+        },
+        which);
+    return finite;
+  }
+
   int nx_, nu_, nb_, N_;
   const Problem* problem_ = nullptr;
   const TerminalCost* terminal_ = nullptr;
@@ -291,6 +321,7 @@ class OcpTnlp final : public Ipopt::TNLP {
   Vector x0_;
   PrimalDual result_;
   double objective_ = 0.0;
+  std::optional<NonFiniteValue> non_finite_;
 };
 
 }  // namespace
@@ -532,6 +563,7 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
   out.mumps_wait_s = mumps_lock_stats_thread().wait_s - lock_before.wait_s;
   out.status = map_status(status);
   out.warm_started = warm_start != nullptr;
+  out.non_finite = s.tnlp->non_finite();
   // Only a clean finish leaves Ipopt's internal structures in a state worth reusing.
   s.structure_ready = is_usable(out.status) || out.status == SolveStatus::kMaxIterations;
   if (auto stats = s.app->Statistics(); Ipopt::IsValid(stats)) out.iterations = stats->IterationCount();

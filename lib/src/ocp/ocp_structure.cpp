@@ -2,6 +2,7 @@
 // values, derivatives written straight into the Riccati recursion's stage storage, and the KKT solves.
 #include "ocp/ocp_structure.hpp"
 
+#include "ocp/non_finite_probe.hpp"
 #include "ocp/riccati_kkt.hpp"
 
 namespace tcbench::detail {
@@ -35,6 +36,8 @@ class StagedOcp final : public OcpStructure {
     Q_ = problem.cost.Q();
     R_ = problem.cost.R();
     x0_ = x0;
+    problem_ = &problem;
+    non_finite_.reset();
   }
 
   bool values(const Vector& z, Vector& g, double& objective) override {
@@ -47,7 +50,9 @@ class StagedOcp final : public OcpStructure {
       total += cost_->value(x, u);
     }
     objective = total + terminal_->value(state(z, lay_.horizon));
-    return std::isfinite(objective) && g.allFinite();
+    return finite_or_noted(
+        std::isfinite(objective) && g.allFinite(), z, nullptr,
+        bit(ModelFunction::kDynamics) | bit(ModelFunction::kStageCost) | bit(ModelFunction::kTerminalCost));
   }
 
   bool first_order(const Vector& z, Vector& g, double& objective, Vector& gradient) override {
@@ -67,7 +72,8 @@ class StagedOcp final : public OcpStructure {
     const auto xN = state(z, lay_.horizon);
     objective = total + terminal_->value(xN);
     terminal_->gradient(xN, gradient.segment(lay_.x_index(lay_.horizon), lay_.nx));
-    return finite && std::isfinite(objective) && g.allFinite() && gradient.allFinite();
+    return finite_or_noted(finite && std::isfinite(objective) && g.allFinite() && gradient.allFinite(), z,
+                           nullptr, kFirstOrder);
   }
 
   void jacobian_transpose_times(const Vector& y, Vector& out) const override {
@@ -99,7 +105,8 @@ class StagedOcp final : public OcpStructure {
     MatX& WN = kkt_.terminal_hessian();
     terminal_->hessian(state(z, lay_.horizon), WN);
     WN *= objective_factor;
-    return finite && WN.allFinite();
+    return finite_or_noted(finite && WN.allFinite(), z, &lambda,
+                           bit(ModelFunction::kLambdaHessian) | bit(ModelFunction::kTerminalHessian));
   }
 
   bool factor(const Vector& sigma, double delta_w, bool identity_hessian,
@@ -156,6 +163,28 @@ class StagedOcp final : public OcpStructure {
   }
 
  private:
+  static constexpr ModelFunctions kFirstOrder =
+      bit(ModelFunction::kDynamics) | bit(ModelFunction::kJacobian) | bit(ModelFunction::kStageCost) |
+      bit(ModelFunction::kTerminalCost) | bit(ModelFunction::kTerminalGradient);
+
+  // `finite`; when false, remembers the first non-finite value among `which` at z (and the dynamics'
+  // multipliers `lambda`, for the Hessian), unless one was found since bind().
+  bool finite_or_noted(bool finite, const Vector& z, const Vector* lambda, ModelFunctions which) {
+    if (finite || non_finite_) return finite;
+    non_finite_ = first_non_finite_in_ocp(
+        *problem_, *terminal_, lay_.horizon,
+        [&](int k) {
+          OcpPoint p;
+          p.x = state(z, k);
+          if (k == lay_.horizon) return p;
+          p.u = input(z, k);
+          if (lambda != nullptr) p.lambda = lambda->segment(lay_.g_index(k), lay_.nx);
+          return p;
+        },
+        which);
+    return finite;
+  }
+
   // x_k (x_0 is data, not a variable) and u_k as fixed-size views into z.
   Eigen::Map<const VecX> state(const Vector& z, int k) const {
     return {k == 0 ? x0_.data() : z.data() + lay_.x_index(k), lay_.nx};
@@ -164,6 +193,7 @@ class StagedOcp final : public OcpStructure {
 
   StageLayout lay_;
   Kkt kkt_;
+  const Problem* problem_ = nullptr;
   const System* system_ = nullptr;
   const StageCost* cost_ = nullptr;
   const TerminalCost* terminal_ = nullptr;

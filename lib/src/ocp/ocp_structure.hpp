@@ -6,8 +6,10 @@
 // is the seam between the two (a handful of virtual calls per iteration, none per stage).
 
 #include <memory>
+#include <optional>
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/non_finite.hpp"
 #include "tcbench/problem.hpp"
 #include "tcbench/terminal/terminal_cost.hpp"
 
@@ -50,6 +52,13 @@ class OcpStructure {
   /// With the matrices of the last factorisation, but without D: out_z = H dz + J' lambda, out_g = J dz.
   /// For the residuals of iterative refinement.
   virtual void multiply(const Vector& dz, const Vector& lambda, Vector& out_z, Vector& out_g) const = 0;
+
+  /// The first non-finite value of f, its derivatives, l or V_f that an evaluation met since bind()
+  /// (tcbench/non_finite.hpp), looked for when values(), first_order() or hessian() returned false.
+  [[nodiscard]] const std::optional<NonFiniteValue>& non_finite() const { return non_finite_; }
+
+ protected:
+  std::optional<NonFiniteValue> non_finite_;
 };
 
 /// A structure for this shape, with fixed-size stage matrices for the shapes of the catalog systems

@@ -174,6 +174,7 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
   out.iterations = 0;
   out.mumps_wait_s = 0.0;
   out.warm_started = false;
+  out.non_finite.reset();
   const int nx = problem.nx(), nu = problem.nu();
   if (x0.size() != nx || !x0.allFinite()) {
     out.status = SolveStatus::kInvalidInput;
@@ -200,6 +201,7 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
   out.status = s.ip.solve(*s.nlp, s.lower, s.upper, warm, ips, out.iterate, out.objective, s.stats);
   out.iterations = s.stats.iterations;
   out.warm_started = warm;
+  out.non_finite = s.nlp->non_finite();
   s.honor_original_bounds(*problem.system, out.iterate.z);
   s.fill_trajectories(x0, out);
   out.wall_time_s = watch.wall_s();

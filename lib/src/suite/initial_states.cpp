@@ -9,6 +9,7 @@
 #include <random>
 
 #include "suite/canonical.hpp"
+#include "tcbench/non_finite.hpp"
 #include "tcbench/suite/scenario.hpp"
 
 namespace tcbench::detail {
@@ -37,6 +38,19 @@ namespace {
     }
   }
   return x;
+}
+
+// f, its derivatives and l at the initial state x, with the input nearest 0 in U (lambda = 1 for the
+// Hessian of lambda'f): a model that is not finite there fails every closed loop from x at its first
+// solve, so the suite is refused at the state, with the function and the component.
+void check_model_at(const TomlReader& r, const SourceLocation& where, const std::string& what,
+                    const Problem& problem, const Vector& x) {
+  const Vector u = admissible_input(*problem.system);
+  if (const auto bad = first_non_finite_at(problem, x, u, Vector::Ones(problem.nx()))) {
+    r.fail(where, fmt::format("{}: the model of system '{}' is not finite at this initial state: {} (u: the "
+                              "input nearest 0 in U)",
+                              what, problem.name(), describe(*bad)));
+  }
 }
 
 // lower and upper of a grid or samples table, lower <= upper componentwise.
@@ -161,6 +175,7 @@ InitialStateSpec parse_initial_states(const TomlReader& r, const toml::node& nod
       if (auto [it, inserted] = seen.try_emplace(detail::canonical_vector(x), i); !inserted) {
         r.fail(r.at(e), fmt::format("'{}' repeats {}", epath, element(path, it->second)));
       }
+      check_model_at(r, r.at(e), fmt::format("'{}'", epath), problem, x);
       out.states.push_back(std::move(x));
     }
     return out;
@@ -177,6 +192,7 @@ InitialStateSpec parse_initial_states(const TomlReader& r, const toml::node& nod
       r.fail(out.location, fmt::format("'{}' generates the same initial state twice (states {} and {})", path,
                                        it->second, i));
     }
+    check_model_at(r, out.location, fmt::format("'{}' state {}", path, i), problem, out.states[i]);
   }
   return out;
 }

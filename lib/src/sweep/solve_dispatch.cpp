@@ -106,7 +106,7 @@ ReferenceAnswer SolveDispatch::reference(const Scenario& s) {
   const SolvingTime timed(solving_ns_);
   // Not computed is not a result: kInternalError would look like Ipopt's own status of that name.
   const auto lost = [](ScenarioStatus status, std::string why) {
-    return ReferenceAnswer{ReferenceResult{0.0, SolveStatus::kInternalError, 0, 0.0, 0.0}, status,
+    return ReferenceAnswer{ReferenceResult{0.0, SolveStatus::kInternalError, 0, 0.0, 0.0, {}}, status,
                            std::move(why)};
   };
   if (!in_worker(s)) {

@@ -155,7 +155,8 @@ json reference_json(const ReferenceResult& r) {
           {"status", code(r.status)},
           {"iterations", r.iterations},
           {"wall_time_s", number(r.wall_time_s)},
-          {"terminal_state_norm", number(r.terminal_state_norm)}};
+          {"terminal_state_norm", number(r.terminal_state_norm)},
+          {"non_finite", r.non_finite}};
 }
 
 ReferenceResult reference_from_json(const json& j) {
@@ -165,6 +166,7 @@ ReferenceResult reference_from_json(const json& j) {
   r.iterations = j.at("iterations").get<int>();
   r.wall_time_s = number_from(j.at("wall_time_s"));
   r.terminal_state_norm = number_from(j.at("terminal_state_norm"));
+  r.non_finite = j.at("non_finite").get<std::string>();
   return r;
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tcbench/linalg.hpp"
+#include "tcbench/non_finite.hpp"
 #include "tcbench/ocp/ocp_backend.hpp"
 #include "tcbench/ocp/solve_status.hpp"
 #include "tcbench/problem.hpp"
@@ -41,6 +42,9 @@ struct OcpSolution {
   double cpu_time_s = 0.0;    ///< CPU time of the calling thread during the solve
   double mumps_wait_s = 0.0;  ///< wall time spent waiting for the process-wide MUMPS lock
   bool warm_started = false;
+  /// The first value of f, its derivatives, l or V_f that was not finite in an evaluation of this
+  /// solve, whether or not the solve recovered from it (Ipopt cuts such a step back); empty if none.
+  std::optional<NonFiniteValue> non_finite;
 };
 
 /// Solver settings; validate() names the first invalid field. Every field but `backend` configures the
