@@ -30,6 +30,12 @@ std::string_view to_string(ClosedLoopStatus status) {
   return kNames(status);
 }
 
+bool is_slow(const TailDecay& tail, int steps) {
+  // Within as many steps again: the minimal horizon a search finds would not change if the suite's
+  // steps were doubled (docs/metrics.md, "Slow loops").
+  return tail.decreasing && tail.more_steps <= steps;
+}
+
 namespace {
 
 // One receding-horizon loop in its steps: check the state, solve, pick the input (the plan's or the
@@ -69,6 +75,7 @@ class LoopRun {
     const Vector xk = r_.x.col(k);
     if (!xk.allFinite()) {
       diverged_ = true;
+      note_non_finite_step(k - 1);
       return false;
     }
     // Checked from the second step on, so that a loop always has its first solve on record.
@@ -102,7 +109,10 @@ class LoopRun {
     }
     ++r_.solver_failures;
     ++plan_age_;
-    if (!r_.first_failed_solve) r_.first_failed_solve = FailedSolve{k, sol.status};
+    if (!r_.first_failed_solve) {
+      r_.first_failed_solve = FailedSolve{k, sol.status};
+      if (sol.non_finite) r_.non_finite = NonFiniteStep{k, true, *sol.non_finite};
+    }
     const bool fallback =
         settings_.on_failure == FailurePolicy::kShiftedPlan && plan_ && plan_age_ < plan_->horizon;
     rec.used_fallback = fallback;
@@ -127,6 +137,20 @@ class LoopRun {
     note_violation(k, true, sys_.input_box(), uk);
     r_.stage_costs(k) = problem_.cost.value(r_.x.col(k), uk);
     sys_.step(r_.x.col(k), uk, r_.x.col(k + 1));
+  }
+
+  // x(k + 1) = f(x(k), u(k)) is not finite: names its component, unless a failed solve named one.
+  void note_non_finite_step(int k) {
+    if (r_.non_finite || k < 0) return;
+    const Vector next = r_.x.col(k + 1);
+    int i = 0;
+    while (i + 1 < next.size() && std::isfinite(next(i))) ++i;
+    NonFiniteValue v;
+    v.x = r_.x.col(k);
+    v.u = r_.u.col(k);
+    v.component = fmt::format("x{}", i + 1);
+    v.value = next(i);
+    r_.non_finite = NonFiniteStep{k, false, std::move(v)};
   }
 
   void note_violation(int k, bool input, const Box& box, const Vector& z) {
@@ -154,7 +178,10 @@ class LoopRun {
     r_.stage_costs.conservativeResize(taken);
     r_.closed_loop_cost = r_.stage_costs.sum();
     const Vector x_last = r_.x.col(taken);
-    if (!x_last.allFinite()) diverged_ = true;
+    if (!x_last.allFinite()) {
+      diverged_ = true;
+      note_non_finite_step(taken - 1);
+    }
     if (!diverged_) {
       note_violation(taken, false, sys_.state_box(), x_last);
       if (r_.first_converged_step < 0 && x_last.norm() < settings_.convergence_tol)
@@ -162,8 +189,13 @@ class LoopRun {
     }
     r_.final_state_norm = diverged_ ? std::numeric_limits<double>::infinity() : x_last.norm();
     const bool constraints_held = r_.max_constraint_violation <= kConstraintTolerance;
-    r_.converged = !diverged_ && !stopped_ && !out_of_time_ && r_.first_converged_step >= 0 &&
-                   constraints_held && r_.solver_failures == 0;
+    const bool clean =
+        !diverged_ && !stopped_ && !out_of_time_ && constraints_held && r_.solver_failures == 0;
+    r_.converged = clean && r_.first_converged_step >= 0;
+    if (clean && r_.first_converged_step < 0) {
+      r_.tail = tail_decay(r_.x, settings_.convergence_tol);
+      r_.slow = r_.tail && is_slow(*r_.tail, settings_.steps);
+    }
     r_.status = classify(constraints_held);
   }
 
@@ -213,6 +245,10 @@ std::string describe_outcome(const ClosedLoopResult& r, const ClosedLoopSettings
   if (const auto& f = r.first_failed_solve) {
     parts.push_back(fmt::format("first failed solve at step {} ({}), {} failed in all", f->step,
                                 to_string(f->status), r.solver_failures));
+  }
+  if (const auto& n = r.non_finite) {
+    parts.push_back(fmt::format("{}{} ({} at step {})", kNonFiniteModelMarker, describe(n->value),
+                                n->in_solve ? "in the solve" : "in the loop's own step", n->step));
   }
   if (const auto& v = r.first_violation) {
     parts.push_back(fmt::format("{}{} left {} at step {} by {:.3g}", v->input ? "u" : "x", v->component + 1,

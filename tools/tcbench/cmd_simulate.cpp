@@ -73,6 +73,8 @@ nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const 
   j["v_inf_status"] = r.v_inf_status;
   j["cost_ratio"] = json_number(r.cost_ratio);
   j["converged"] = r.converged;
+  j["slow"] = r.slow;
+  j["more_steps"] = r.more_steps ? nlohmann::json(*r.more_steps) : nlohmann::json(nullptr);
   j["status"] = std::string(to_string(r.status));
   j["first_converged_step"] =
       r.first_converged_step ? nlohmann::json(*r.first_converged_step) : nlohmann::json(nullptr);
@@ -96,6 +98,11 @@ void print_outcome(const SimulateArgs& a, const ResultRecord& r) {
              fmt::join(r.x0, ", "), a.steps);
   fmt::print("  status            {}\n", to_string(r.status));
   if (!r.message.empty()) fmt::print("  why               {}\n", r.message);
+  // Told apart from a loop that stalls: this one would converge with more steps (docs/metrics.md).
+  if (r.slow) {
+    fmt::print("  slow              still falling geometrically: about {} more steps to the tolerance\n",
+               r.more_steps.value_or(0));
+  }
   fmt::print("  steps run         {} of {}\n", r.steps_run, r.steps);
   fmt::print("  OCP back end      {}\n", r.backend);
   fmt::print("  closed-loop cost  {:.6f}\n", r.closed_loop_cost);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tcbench/ocp/ocp_solver.hpp"
+#include "tcbench/tail_decay.hpp"
 
 namespace tcbench {
 
@@ -70,6 +71,14 @@ struct FailedSolve {
   SolveStatus status = SolveStatus::kInvalidInput;
 };
 
+/// A non-finite value of the model behind a loop's failure (tcbench/non_finite.hpp): the first one its
+/// first failed solve met, or the one its own step x(k + 1) = f(x(k), u(k)) gave.
+struct NonFiniteStep {
+  int step = -1;
+  bool in_solve = true;  ///< met by the OCP solve at `step` (else the loop's step from x(step))
+  NonFiniteValue value;
+};
+
 struct ClosedLoopResult {
   ClosedLoopStatus status = ClosedLoopStatus::kNotConverged;
   Matrix x;            ///< nx x (K+1), states x(0..K)
@@ -87,14 +96,27 @@ struct ClosedLoopResult {
   int steps_run = 0;
   std::optional<FailedSolve> first_failed_solve;
   std::optional<BoxViolation> first_violation;
+  /// How ||x|| fell at the end of a loop that ran all its steps cleanly without reaching the
+  /// tolerance (kNotConverged); empty otherwise.
+  std::optional<TailDecay> tail;
+  /// Slow rather than not converging (is_slow(*tail, steps)): still falling geometrically at the end,
+  /// fast enough to reach the tolerance within as many steps again. A verdict beside the status, which
+  /// stays kNotConverged: within its steps the loop did not converge.
+  bool slow = false;
+  std::optional<NonFiniteStep> non_finite;
 };
+
+/// Whether a loop whose tail is `tail`, after `steps` steps, is slow rather than not converging: it
+/// decreases geometrically and would reach the tolerance within another `steps` steps.
+[[nodiscard]] bool is_slow(const TailDecay& tail, int steps);
 
 /// Tolerance on the boxes: Ipopt's bound_relax_factor lets iterates sit about 1e-8 outside them.
 inline constexpr double kConstraintTolerance = 1e-6;
 
 /// Why a loop did not converge, in one line: the status with the step it stopped at, the first failed
-/// solve and its status, the first box left (which state or input component, at which step, by how
-/// much) and the final ||x|| against the tolerance. Empty for a converged loop.
+/// solve and its status, the non-finite model value behind it (kNonFiniteModelMarker, then which
+/// function, where, which component), the first box left (which state or input component, at which
+/// step, by how much) and the final ||x|| against the tolerance. Empty for a converged loop.
 std::string describe_outcome(const ClosedLoopResult& result, const ClosedLoopSettings& settings);
 
 /// Runs the loop. Never throws on numerical trouble; x0 of the wrong size throws tcbench::Error.

@@ -35,7 +35,8 @@ const std::vector<TableColumn<R>>& result_columns_after_x0() {
       column("final_state_norm", &R::final_state_norm),
       column("max_constraint_violation", &R::max_constraint_violation),
       column("solver_failures", &R::solver_failures), column(kIterationsColumn, &R::ipopt_iterations_median),
-      column("message", &R::message), column("solve_time_median_s", &R::solve_time_median_s),
+      column("slow", &R::slow), column("more_steps", &R::more_steps), column("message", &R::message),
+      column("solve_time_median_s", &R::solve_time_median_s),
       column("solve_time_p95_s", &R::solve_time_p95_s), column("solve_cpu_median_s", &R::solve_cpu_median_s),
       column("mumps_wait_s", &R::mumps_wait_s), column("scenario_wall_s", &R::scenario_wall_s));
   return columns;
@@ -52,7 +53,8 @@ const std::vector<TableColumn<H>>& horizon_columns() {
       column("horizons_tested", &H::horizons_tested), column("closed_loops", &H::closed_loops),
       column("min_horizon", &H::min_horizon), column("bound", &H::bound),
       column("monotonicity", &H::monotonicity), column("violated_at", &H::violated_at),
-      column("theoretical_horizon", &H::theoretical_horizon), column("conservatism", &H::conservatism));
+      column("steps_limited", &H::steps_limited), column("theoretical_horizon", &H::theoretical_horizon),
+      column("conservatism", &H::conservatism));
   return columns;
 }
 

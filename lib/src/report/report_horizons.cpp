@@ -24,8 +24,10 @@ void add(Accumulator& a, const HorizonRecord& h) {
   ++s.initial_states;
   s.closed_loops += h.closed_loops;
   if (h.monotonicity == "violated") ++s.non_monotone;
+  if (h.steps_limited) ++s.steps_limited;
   for (const int n : h.horizons_tested) a.n_max_tested = std::max(a.n_max_tested, n);
-  if (h.bound == "above_range") {
+  if (h.bound == kModelNotFiniteBound) s.model_not_finite = true;
+  if (h.bound == "above_range" || h.bound == kModelNotFiniteBound) {
     a.above_range = true;
   } else if (!h.min_horizon) {
     a.unknown = true;
@@ -43,6 +45,7 @@ HorizonSummary finish(Accumulator a) {
     s.cell = "n/a";
   } else if (a.above_range) {
     s.cell = fmt::format("> {}", a.n_max_tested);
+    if (s.model_not_finite) s.cell += " (non-finite model)";
   } else if (!a.worst) {
     s.cell = "n/a";
   } else {
@@ -51,10 +54,27 @@ HorizonSummary finish(Accumulator a) {
     if (s.theoretical) s.conservatism = static_cast<double>(*s.theoretical) / *a.worst;
   }
   if (s.non_monotone > 0) s.cell += " †";
+  if (s.steps_limited > 0) s.cell += " ‡";
   return s;
 }
 
 }  // namespace
+
+std::string steps_and_model_notes(bool steps_limited, bool model_not_finite) {
+  std::string out;
+  if (steps_limited) {
+    out +=
+        "; `‡`: more closed-loop steps could lower it (or, after `> N`, give one): from some initial state "
+        "a loop at a smaller horizon was slow (results.csv's `slow`: still falling geometrically when its "
+        "steps ran out)";
+  }
+  if (model_not_finite) {
+    out +=
+        "; `(non-finite model)`: from some initial state nothing converged and loops failed on a non-finite "
+        "value of f, its derivatives, l or V_f (results.csv's message names it)";
+  }
+  return out;
+}
 
 std::map<HorizonKey, HorizonSummary> summarize_horizons(const std::vector<HorizonRecord>& records,
                                                         const std::string& goal) {

@@ -88,12 +88,14 @@ std::vector<std::string> strategy_row(const Group& g, const HorizonSummary* h, b
 
 std::string empirical_n_note(const ReportContext& c, const std::string& system,
                              const std::vector<Group>& groups) {
-  bool searched = false, non_monotone = false;
+  bool searched = false, non_monotone = false, steps_limited = false, model_not_finite = false;
   for (const auto& g : groups) {
     const HorizonSummary* h = c.in.horizon(system, g.terminal, g.profile);
     if (h == nullptr) continue;
     searched = searched || h->method == "search";
     non_monotone = non_monotone || h->non_monotone > 0;
+    steps_limited = steps_limited || h->steps_limited > 0;
+    model_not_finite = model_not_finite || h->model_not_finite;
   }
   std::string out = searched
                         ? "Empirical N: the largest over the initial states of the smallest N that the "
@@ -104,6 +106,7 @@ std::string empirical_n_note(const ReportContext& c, const std::string& system,
       "`≤ N`: the smallest tested horizon already converges, so the minimum may lie below; `> N`: some "
       "initial state did not converge at any horizon up to N";
   if (non_monotone) out += "; `†`: from some initial state a larger horizon failed again (not monotone in N)";
+  out += steps_and_model_notes(steps_limited, model_not_finite);
   return out + ". Conservatism: theoretical / empirical. ";
 }
 
@@ -206,17 +209,20 @@ std::string searched_match_table(const ReportContext& c, const std::string& syst
       {{"terminal"}, {"smallest N (search)", Align::kRight}, {"closed loops", Align::kRight}});
   const std::string profile = first_profile(groups);
   std::size_t rows = 0;
+  bool steps_limited = false, model_not_finite = false;
   for (const auto& label : spec.terminals) {
     const auto it = summaries.find({system, label, profile});
     if (it == summaries.end()) continue;
     table.add_row({markdown_code(label), it->second.cell, fmt::format("{}", it->second.closed_loops)});
+    steps_limited = steps_limited || it->second.steps_limited > 0;
+    model_not_finite = model_not_finite || it->second.model_not_finite;
     ++rows;
   }
   if (rows == 0) return {};
   return "Searched: the smallest N from which the terminal converges with a cost ratio no larger than the "
          "reference's from every initial state (the largest over the initial states of each one's smallest "
-         "N; `> N`: not reached up to N; `†`: not monotone in N).\n\n" +
-         table.render() + "\n";
+         "N; `> N`: not reached up to N; `†`: not monotone in N" +
+         steps_and_model_notes(steps_limited, model_not_finite) + ").\n\n" + table.render() + "\n";
 }
 
 std::string horizon_match_section(const ReportContext& c, const std::string& system,
@@ -355,7 +361,9 @@ std::string failures_section(const ReportContext& c, const std::vector<Group>& g
     if (with_backend) row.push_back(code_or_na(r->backend));
     row.push_back(fmt::format("{}", r->horizon));
     row.push_back(fmt::format("{}", r->x0_index));
-    row.push_back(markdown_code(to_string(r->status)));
+    // A slow loop is told apart in its status cell: it would converge with more steps.
+    row.push_back(markdown_code(to_string(r->status)) +
+                  (r->slow ? fmt::format(", slow (about {} more steps)", r->more_steps.value_or(0)) : ""));
     row.push_back(fmt::format("{}/{}", r->steps_run, r->steps));
     row.push_back(markdown_escape(r->message));
     table.add_row(std::move(row));

@@ -33,6 +33,25 @@ bool meets(const SearchGoal& goal, const LoopOutcome& o) {
   return false;
 }
 
+GoalVerdict verdict(const SearchGoal& goal, const LoopOutcome& o) {
+  if (meets(goal, o)) return GoalVerdict::kMet;
+  if (!o.slow) return GoalVerdict::kFailed;
+  // A cost it has paid already above the goal's bound only grows with more steps: that fails for good.
+  switch (goal.kind) {
+    case SearchGoal::Kind::kConverges:
+      return GoalVerdict::kSlow;
+    case SearchGoal::Kind::kCostRatioWithin:
+      return o.partial_cost_ratio > 1.0 + goal.delta ? GoalVerdict::kFailed : GoalVerdict::kSlow;
+    case SearchGoal::Kind::kMatchesReference:
+      return o.partial_cost_ratio > goal.reference_ratio ? GoalVerdict::kFailed : GoalVerdict::kSlow;
+  }
+  return GoalVerdict::kSlow;
+}
+
+bool slow_below(const std::vector<int>& slow, std::optional<int> found) {
+  return std::any_of(slow.begin(), slow.end(), [&](int n) { return !found || n < *found; });
+}
+
 std::string to_string(Monotonicity m) {
   switch (m) {
     case Monotonicity::kVerified:
@@ -64,23 +83,27 @@ void HorizonSearch::record(int n, const LoopOutcome& outcome) {
     throw Error(fmt::format("horizon search: outcome of N = {} recorded, N = {} was asked for", n, probe_));
   }
   result_.visited.push_back(n);
-  advance(n, meets(goal_, outcome));
+  const GoalVerdict v = verdict(goal_, outcome);
+  if (v == GoalVerdict::kSlow) result_.slow.push_back(n);
+  if (v != GoalVerdict::kMet && outcome.non_finite_model && !result_.non_finite_at) result_.non_finite_at = n;
+  advance(n, v);
   // A horizon asked for again (the window can reach one the doubling phase tested) is answered from
   // what is known: it is neither run nor counted twice.
   while (phase_ != Phase::kDone && known_.contains(probe_)) advance(probe_, known_.at(probe_));
 }
 
-void HorizonSearch::advance(int n, bool ok) {
-  known_[n] = ok;
+void HorizonSearch::advance(int n, GoalVerdict v) {
+  known_[n] = v;
+  // Below the found N a slow loop has not met the goal within its steps; above it, it has not failed.
   switch (phase_) {
     case Phase::kDoubling:
-      after_doubling(n, ok);
+      after_doubling(n, v == GoalVerdict::kMet);
       break;
     case Phase::kBisection:
-      after_bisection(n, ok);
+      after_bisection(n, v == GoalVerdict::kMet);
       break;
     case Phase::kWindow:
-      after_window(n, ok);
+      after_window(n, v);
       break;
     case Phase::kDone:
       break;
@@ -128,8 +151,8 @@ void HorizonSearch::start_window() {
   probe_ = *result_.found + 1;
 }
 
-void HorizonSearch::after_window(int n, bool ok) {
-  if (!ok) {
+void HorizonSearch::after_window(int n, GoalVerdict v) {
+  if (v == GoalVerdict::kFailed) {
     result_.monotonicity = Monotonicity::kViolated;
     result_.violated_at = n;
     phase_ = Phase::kDone;

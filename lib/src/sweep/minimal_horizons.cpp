@@ -31,30 +31,44 @@ void set_theoretical(HorizonRecord& h, const std::vector<CertificateRecord>& cer
   }
 }
 
-// The grid's answer for one initial state: outcomes by tested horizon (ascending).
-void read_off_grid(const std::map<int, bool>& converged, HorizonRecord& h) {
-  for (const auto& [n, ok] : converged) h.horizons_tested.push_back(n);
-  h.closed_loops = static_cast<int>(converged.size());
-  for (auto it = converged.rbegin(); it != converged.rend() && it->second; ++it) h.min_horizon = it->first;
+// A slow loop below the answer (or anywhere, without one) leaves it open to more steps.
+void mark_steps_limited(const std::vector<int>& slow, HorizonRecord& h) {
+  h.steps_limited = slow_below(slow, h.min_horizon);
+}
+
+// The grid's answer for one initial state: verdicts by tested horizon (ascending). The smallest
+// converged N from which no larger tested N fails; slow loops neither fail nor count as converged.
+void read_off_grid(const std::map<int, GoalVerdict>& verdicts, HorizonRecord& h) {
+  std::vector<int> slow;
+  for (const auto& [n, v] : verdicts) {
+    h.horizons_tested.push_back(n);
+    if (v == GoalVerdict::kSlow) slow.push_back(n);
+  }
+  h.closed_loops = static_cast<int>(verdicts.size());
+  for (auto it = verdicts.rbegin(); it != verdicts.rend() && it->second != GoalVerdict::kFailed; ++it) {
+    if (it->second == GoalVerdict::kMet) h.min_horizon = it->first;
+  }
   if (!h.min_horizon) {
     h.bound = "above_range";
     h.monotonicity = to_string(Monotonicity::kNotChecked);
+    mark_steps_limited(slow, h);
     return;
   }
-  const auto at = converged.find(*h.min_horizon);
-  const bool below_tested = at != converged.begin() && std::prev(at)->first == *h.min_horizon - 1;
+  const auto at = verdicts.find(*h.min_horizon);
+  const bool below_tested = at != verdicts.begin() && std::prev(at)->first == *h.min_horizon - 1;
   h.bound = *h.min_horizon == 1 || below_tested ? "exact" : "at_most";
   // A converging horizon below the found one is a goal that is not monotone in N.
   h.monotonicity =
-      to_string(std::next(at) == converged.end() ? Monotonicity::kNotChecked : Monotonicity::kVerified);
-  for (auto it = converged.begin(); it != at; ++it) {
-    if (!it->second) continue;
+      to_string(std::next(at) == verdicts.end() ? Monotonicity::kNotChecked : Monotonicity::kVerified);
+  for (auto it = verdicts.begin(); it != at; ++it) {
+    if (it->second != GoalVerdict::kMet) continue;
     h.monotonicity = to_string(Monotonicity::kViolated);
     for (auto f = std::next(it); f != at; ++f) {
-      if (!f->second) h.violated_at = f->first;  // the largest failing horizon below the found one
+      if (f->second == GoalVerdict::kFailed) h.violated_at = f->first;  // the largest failing one below
     }
     break;
   }
+  mark_steps_limited(slow, h);
 }
 
 // A row with its identifying columns set and every result column at its default.
@@ -89,6 +103,9 @@ HorizonRecord search_row(const SearchRecord& rec) {
   h.bound = !r.found ? "above_range" : at_n_min && *r.found > 1 ? "at_most" : "exact";
   h.monotonicity = to_string(r.monotonicity);
   h.violated_at = r.violated_at;
+  mark_steps_limited(r.slow, h);
+  // Nothing found, and loops failed on the model: say so rather than only "above the range".
+  if (!r.found && r.non_finite_at) h.bound = std::string(kModelNotFiniteBound);
   return h;
 }
 
@@ -96,13 +113,15 @@ HorizonRecord search_row(const SearchRecord& rec) {
 
 std::vector<HorizonRecord> grid_minimal_horizons(const std::vector<ResultRecord>& results,
                                                  const std::vector<CertificateRecord>& certificates) {
-  std::map<GroupKey, std::map<int, bool>> groups;  // -> horizon -> converged
+  std::map<GroupKey, std::map<int, GoalVerdict>> groups;  // -> horizon -> its loops' verdict on "converges"
   std::map<GroupKey, std::string> strategy;
   for (const auto& r : results) {
     const GroupKey key{r.system, r.terminal, r.solver_profile, r.x0_index};
     auto& cell = groups[key];
-    const auto [it, inserted] = cell.emplace(r.horizon, r.converged);
-    if (!inserted) it->second = it->second && r.converged;
+    const GoalVerdict v = verdict(SearchGoal{}, outcome_of(r));
+    const auto [it, inserted] = cell.emplace(r.horizon, v);
+    // Two loops of one horizon: the worse verdict (a failure over a slow loop over a converged one).
+    if (!inserted && v != GoalVerdict::kMet && it->second != GoalVerdict::kFailed) it->second = v;
     strategy[key] = r.strategy;
   }
   std::vector<HorizonRecord> out;

@@ -1,9 +1,12 @@
 #include "tcbench/sweep/scenario_runner.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "tcbench/non_finite.hpp"
 #include "tcbench/stopwatch.hpp"
 
 namespace tcbench {
@@ -46,6 +49,17 @@ void fill_outcome(const ClosedLoopResult& loop, const ReferenceResult& reference
   r.max_constraint_violation = loop.max_constraint_violation;
   r.solver_failures = loop.solver_failures;
   r.ipopt_iterations_median = summarize_solves(loop.steps).iterations_median;
+  r.slow = loop.slow;
+  if (loop.tail && loop.tail->decreasing) r.more_steps = loop.tail->more_steps;
+}
+
+// The loop's message, and what made the V_inf solve fail when a non-finite model value did.
+std::string row_message(const ClosedLoopResult& loop, const ClosedLoopSettings& settings,
+                        const ReferenceResult& reference) {
+  std::string message = describe_outcome(loop, settings);
+  if (reference.non_finite.empty()) return message;
+  return fmt::format("{}{}V_inf solve {}: {}{}", message, message.empty() ? "" : "; ",
+                     to_string(reference.status), kNonFiniteModelMarker, reference.non_finite);
 }
 
 double total_mumps_wait(const ClosedLoopResult& loop) {
@@ -74,7 +88,7 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const Problem& problem, c
   }
   ResultRecord& r = out.record;
   fill_outcome(out.loop, reference, r);
-  r.message = describe_outcome(out.loop, scenario.closed_loop);
+  r.message = row_message(out.loop, scenario.closed_loop, reference);
   r.solve_time_median_s = quantile(medians, 0.5);
   r.solve_time_p95_s = quantile(p95s, 0.5);
   r.solve_cpu_median_s = quantile(cpus, 0.5);

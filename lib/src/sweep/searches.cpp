@@ -5,10 +5,18 @@
 #include <algorithm>
 
 #include "tcbench/error.hpp"
+#include "tcbench/non_finite.hpp"
 
 namespace tcbench {
 
-LoopOutcome outcome_of(const ResultRecord& row) { return {row.converged, row.cost_ratio}; }
+LoopOutcome outcome_of(const ResultRecord& row) {
+  LoopOutcome o{row.converged, row.cost_ratio};
+  o.slow = row.slow;
+  // From the row's own columns, so that a search replayed from results.csv sees the same number.
+  if (o.slow && row.v_inf > 0.0) o.partial_cost_ratio = row.closed_loop_cost / row.v_inf;
+  o.non_finite_model = names_non_finite_model(row.message);
+  return o;
+}
 
 std::string search_group_key(const Scenario& s) {
   return fmt::format("search|{}|{}|{}|{}", s.system_label, s.terminal_label, s.solver_profile, s.x0_index);

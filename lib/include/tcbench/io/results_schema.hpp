@@ -107,6 +107,13 @@ struct ResultRecord {
   double max_constraint_violation = kMissingNumber;
   std::optional<int> solver_failures;
   double ipopt_iterations_median = kMissingNumber;
+  /// A loop that ran every step cleanly and did not converge, but still fell geometrically at the end,
+  /// fast enough to reach the tolerance within as many steps again (closed_loop.hpp, is_slow): its
+  /// status stays `not_converged`, this verdict tells it apart from one that stalls or grows.
+  bool slow = false;
+  /// For such a loop that falls geometrically (slow or not): the steps it would still need at its
+  /// final rate (tail_decay.hpp); empty otherwise.
+  std::optional<int> more_steps;
   std::string message;  ///< why the loop did not converge, or the error; empty for a converged loop
   double solve_time_median_s = kMissingNumber;
   double solve_time_p95_s = kMissingNumber;
@@ -127,6 +134,9 @@ std::vector<std::string> result_fields(const ResultRecord& record, int max_nx);
 /// field that does not parse.
 std::vector<ResultRecord> read_result_records(const CsvTable& table);
 
+/// The `bound` of a search that found nothing while some of its loops failed on a non-finite model value.
+inline constexpr std::string_view kModelNotFiniteBound = "model_not_finite";
+
 /// One row of horizons.csv: the empirical minimal horizon of one system, terminal, solver profile
 /// and initial state for one goal, found by a search ([studies] min_horizon) or read off the grid.
 struct HorizonRecord {
@@ -141,11 +151,15 @@ struct HorizonRecord {
   int closed_loops = 0;              ///< closed loops the search spent (the horizons tested)
   std::optional<int> min_horizon;
   /// "exact": N - 1 was tested and failed (or N = 1); "at_most": nothing smaller was tested, so the
-  /// minimum may lie below; "above_range": nothing tested met the goal; "reference_failed": a horizon
-  /// match whose reference did not converge; "incomplete": a closed loop it needs ran in another shard.
+  /// minimum may lie below; "above_range": nothing tested met the goal; kModelNotFiniteBound: nothing
+  /// did, and loops failed on a non-finite model value; "reference_failed": a horizon match whose
+  /// reference did not converge; "incomplete": a closed loop it needs ran in another shard.
   std::string bound;
   std::string monotonicity;  ///< "verified", "violated" or "not_checked" (to_string(Monotonicity))
   std::optional<int> violated_at;
+  /// A tested horizon below min_horizon (any, without one) had a slow loop (ResultRecord::slow): with
+  /// more closed-loop steps the minimum may lie lower, or exist.
+  bool steps_limited = false;
   std::optional<int> theoretical_horizon;  ///< the certificate's (goal "converges" only)
   double conservatism = kMissingNumber;    ///< theoretical / min_horizon
 };

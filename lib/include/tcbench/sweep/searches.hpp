@@ -25,6 +25,8 @@ namespace tcbench {
 
 /// The closed loops known so far, by scenario id.
 using KnownOutcomes = std::map<std::string, LoopOutcome>;
+/// What a search needs of a results.csv row: converged and cost_ratio, whether it is slow (its `slow` column)
+/// (with its cost so far over v_inf), and whether its message names a non-finite model value.
 LoopOutcome outcome_of(const ResultRecord& row);
 
 /// One search: its group's scenario at any horizon, its goal and the range.
