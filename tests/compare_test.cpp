@@ -507,6 +507,38 @@ TEST(DirectoryComparison, ChangedValuesMissingRowsColumnsAndFilesAreDifferences)
   EXPECT_EQ(result.difference_count(), 1u) << "exact: the tolerance is the caller's";
 }
 
+// A column of today's schema that only the new directory has (the base was written before it existed,
+// e.g. results.csv's `slow`) says nothing the base could contradict: named, not a difference. A column
+// the base lacks that no schema declares, or one the new file lost, still is one.
+TEST(DirectoryComparison, AColumnAddedAfterTheBaseWasWrittenIsNamedNotADifference) {
+  const auto added = compare_dirs(
+      kOutput,
+      {{"results.csv",
+        "scenario_id,status,closed_loop_cost,slow,more_steps,scenario_wall_s\na1,converged,1.5,true,4,"
+        "0.2\n"},
+       {"horizons.csv",
+        "system,terminal,solver_profile,x0_index,goal,method,min_horizon,steps_limited\norbital,lqr,default,"
+        "0,"
+        "converges,grid,5,true\n"}});
+  EXPECT_EQ(added.difference_count(), 0u);
+  EXPECT_EQ(added.results.added_columns, (std::vector<std::string>{"slow", "more_steps"}));
+  EXPECT_EQ(added.tables[0].added_columns, (std::vector<std::string>{"steps_limited"}));
+  const std::string text = render_directory_comparison(added, CompareSettings{}, 10);
+  EXPECT_NE(text.find("added to results.csv after the base was written (not compared): slow, more_steps"),
+            std::string::npos)
+      << text;
+  const auto unknown = compare_dirs(
+      kOutput, {{"results.csv",
+                 "scenario_id,status,closed_loop_cost,sloww,scenario_wall_s\na1,converged,1.5,true,0.2\n"}});
+  EXPECT_EQ(unknown.difference_count(), 1u);
+  // The base has `slow`, the new file lost it.
+  const std::map<std::string, std::string> with_slow = {
+      {"results.csv", "scenario_id,status,slow\na1,not_converged,true\n"}};
+  EXPECT_EQ(
+      compare_dirs(with_slow, {{"results.csv", "scenario_id,status\na1,not_converged\n"}}).difference_count(),
+      1u);
+}
+
 TEST(CompareCli, ExitCodesOnFixtures) {
   EXPECT_EQ(compare_exit("base.json", "base.json"), 0);
   EXPECT_EQ(compare_exit("base.json", "same.json"), 0) << "identical distributions pass";

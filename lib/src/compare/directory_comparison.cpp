@@ -17,15 +17,19 @@ namespace fs = std::filesystem;
 namespace {
 
 // The non-timing columns of either file, base's first; with `absent_is_empty` a column of one file
-// only is compared (empty in the other), else it is a difference and not compared.
+// only is compared (empty in the other), else it is a difference and not compared, unless only the new
+// file has it and `schema` (today's columns of the file) declares it: added after the base was written.
 std::vector<std::string> compared_columns(const CsvTable& base, const CsvTable& candidate,
-                                          bool absent_is_empty, TableComparison& out) {
+                                          bool absent_is_empty, const std::vector<std::string>& schema,
+                                          TableComparison& out) {
   std::vector<std::string> names;
   const auto consider = [&](const CsvTable& from, const CsvTable& other, bool from_base) {
     for (const auto& name : from.header) {
       if (is_timing_column(name) || std::find(names.begin(), names.end(), name) != names.end()) continue;
       if (other.column(name) || absent_is_empty) {
         names.push_back(name);
+      } else if (!from_base && std::find(schema.begin(), schema.end(), name) != schema.end()) {
+        out.added_columns.push_back(name);
       } else {
         out.differences.push_back(
             {"", name, from_base ? "(column)" : "", from_base ? "" : "(column)", from.source});
@@ -44,12 +48,12 @@ std::string field(const CsvTable& t, std::size_t row, const std::string& column)
 
 TableComparison compare_table(const CsvTable& base, const CsvTable& candidate,
                               std::vector<std::string> key_columns, bool absent_is_empty,
-                              const CompareSettings& settings) {
+                              const std::vector<std::string>& schema, const CompareSettings& settings) {
   TableComparison out;
   out.key_columns = std::move(key_columns);
   const auto base_rows = rows_by_key(base, out.key_columns),
              new_rows = rows_by_key(candidate, out.key_columns);
-  const std::vector<std::string> columns = compared_columns(base, candidate, absent_is_empty, out);
+  const std::vector<std::string> columns = compared_columns(base, candidate, absent_is_empty, schema, out);
   out.columns_compared = columns.size();
   for (const auto& [key, b] : base_rows) {
     const auto it = new_rows.find(key);
@@ -80,10 +84,10 @@ std::optional<CsvTable> table_in(const std::string& dir, const char* name) {
 
 TableComparison compare_side_file(const std::string& base, const std::string& candidate, const char* name,
                                   std::vector<std::string> key_columns, bool absent_is_empty,
-                                  const CompareSettings& settings) {
+                                  const std::vector<std::string>& schema, const CompareSettings& settings) {
   const auto a = table_in(base, name), b = table_in(candidate, name);
   TableComparison out;
-  if (a && b) out = compare_table(*a, *b, std::move(key_columns), absent_is_empty, settings);
+  if (a && b) out = compare_table(*a, *b, std::move(key_columns), absent_is_empty, schema, settings);
   out.file = name;
   if (a.has_value() != b.has_value()) {
     out.key_columns = std::move(key_columns);
@@ -112,9 +116,9 @@ DirectoryComparison compare_directories(const std::string& base, const std::stri
                                 read_csv_file((fs::path(candidate) / "results.csv").string()), settings);
   out.tables.push_back(compare_side_file(
       base, candidate, "horizons.csv", {"system", "terminal", "solver_profile", "x0_index", "goal", "method"},
-      /*absent_is_empty=*/false, settings));
+      /*absent_is_empty=*/false, horizons_header(), settings));
   out.tables.push_back(compare_side_file(base, candidate, "certificates.csv", {"system", "terminal"},
-                                         /*absent_is_empty=*/true, settings));
+                                         /*absent_is_empty=*/true, {}, settings));
   return out;
 }
 
@@ -134,6 +138,12 @@ std::string render_directory_comparison(const DirectoryComparison& c, const Comp
     out += fmt::format("### {}\n\n**{}**: {} rows in both files, {} columns compared: {} difference{}\n\n",
                        t.file, t.differences.empty() ? "PASS" : "FAIL", t.rows_compared, t.columns_compared,
                        t.differences.size(), t.differences.size() == 1 ? "" : "s");
+    if (!t.added_columns.empty()) {
+      out += fmt::format(
+          "Columns only the new file has, added to {} after the base was written (not compared): "
+          "{}.\n\n",
+          t.file, fmt::join(t.added_columns, ", "));
+    }
     if (!t.differences.empty())
       out += render_differences(t.differences, fmt::format("{}", fmt::join(t.key_columns, "/")),
                                 max_differences) +

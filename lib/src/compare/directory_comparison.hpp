@@ -27,6 +27,8 @@ struct TableComparison {
   std::size_t rows_compared = 0;     ///< keys present in both files
   std::size_t columns_compared = 0;  ///< non-timing columns
   std::vector<ResultDifference> differences;
+  /// Columns of today's schema of the file that only the new file has (not compared, not differences).
+  std::vector<std::string> added_columns;
 };
 
 struct DirectoryComparison {

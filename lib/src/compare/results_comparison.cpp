@@ -1,5 +1,6 @@
 #include "compare/results_comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -123,9 +124,16 @@ ComparedColumns compared_columns(const CsvTable& base, const CsvTable& candidate
     }
     (r == 1 ? columns.results : r == 2 ? columns.timings : columns.statistics).emplace_back(c, *other);
   }
+  // A column the base lacks but today's schema declares was added after the base was written: the
+  // base says nothing about it. Any other column of one file only is a difference.
+  const std::vector<std::string> schema = results_header(0);
   for (const std::string& name : candidate.header) {
-    if (!base.column(name) && role(name) == 1)
+    if (base.column(name) || role(name) != 1) continue;
+    if (std::find(schema.begin(), schema.end(), name) != schema.end()) {
+      out.added_columns.push_back(name);
+    } else {
       out.differences.push_back({"", name, "", "(column)", candidate.source});
+    }
   }
   return columns;
 }
@@ -206,6 +214,12 @@ std::string render_results_comparison(const ResultsComparison& comparison, const
       comparison.differences.size(), comparison.differences.size() == 1 ? "" : "s",
       comparison.timing_failures, comparison.timing_failures == 1 ? "" : "s");
   const std::string key = fmt::format("{}", fmt::join(comparison.key_columns, "/"));
+  if (!comparison.added_columns.empty()) {
+    out += fmt::format(
+        "Columns only the new file has, added to results.csv after the base was written (not "
+        "compared): {}.\n\n",
+        fmt::join(comparison.added_columns, ", "));
+  }
   if (comparison.base_backends != comparison.new_backends) {
     out += fmt::format(
         "Back ends {} (base) and {} (new): rows paired by {}; scenario ids not compared, and `{}` and "

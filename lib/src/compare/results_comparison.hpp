@@ -58,6 +58,9 @@ struct ResultsComparison {
   std::size_t statistics_differ = 0;        ///< across back ends: rows whose iteration median differs
   std::size_t result_columns = 0;           ///< non-timing columns compared
   std::vector<ResultDifference> differences;
+  /// Columns of today's results.csv that only the new file has: the base was written before they
+  /// existed, so they hold nothing to compare against; named, not counted as differences.
+  std::vector<std::string> added_columns;
   std::vector<TimingDelta> timings;
   std::size_t timing_failures = 0;  ///< timing columns with verdict slower
 };
