@@ -14,10 +14,12 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <tcbench/horizon.hpp>
 #include <tcbench/lqr.hpp>
 #include <tcbench/random.hpp>
 #include <tcbench/stopwatch.hpp>
+#include <tcbench/terminal/auto_defaults.hpp>
 #include <tcbench/terminal/cost_codec.hpp>
 #include <tcbench/terminal/option_table.hpp>
 #include <tcbench/terminal/sampling.hpp>
@@ -58,7 +60,7 @@ class ScaledQuadraticCost final : public tcbench::TerminalCost {
 /// The option fields; ScaledLqrStrategy::Options gives them the table's defaults.
 struct ScaledLqrOptionFields {
   double alpha;
-  double omega;
+  std::optional<double> omega;  // nullopt: auto, tcbench's rule for Omega (docs/theory.md §8.2)
   int samples;
   std::uint64_t seed;
 };
@@ -78,9 +80,11 @@ const tcbench::OptionTable<ScaledLqrOptionFields>& option_table_of(
       "V_f = alpha x'Px, P the DARE solution of the linearisation (tcbench's examples/scaled_lqr.cpp)",
       tcbench::OptionMessageStyle::kQuoted,
       {tcbench::number_option<O>("alpha", "2", "factor on the LQR cost x'Px (>= 1)", &O::alpha, at_least_one),
-       tcbench::number_option<O>("omega", "0.2",
-                                 "half-width of the box [-omega, omega]^nx where the decrease is checked",
-                                 &O::omega, tcbench::positive()),
+       tcbench::auto_option<O>("omega",
+                               fmt::format("{}; half-width of the box [-omega, omega]^nx where the decrease "
+                                           "is checked",
+                                           tcbench::kAutoOmegaRule),
+                               &O::omega, tcbench::positive()),
        tcbench::integer_option<O>("samples", "500", "uniform check points of the box (plus its vertices)",
                                   &O::samples, tcbench::at_least(1)),
        tcbench::seed_option<O>("seed", "1", "seed of the check points", &O::seed)});
@@ -109,14 +113,17 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
              const ScaledLqrStrategy::Options& o, tcbench::Certificate& c) {
   const int n = problem.nx();
   const Matrix& Q = problem.cost.Q();
-  const tcbench::Box omega = tcbench::Box::uniform(n, -o.omega, o.omega);
+  // The box where the built-ins measure their constants too, so that the report may rank the horizons.
+  const tcbench::OmegaChoice w = tcbench::choose_omega(problem, o.omega, "scaled-lqr");
+  if (w.automatic) c.set_auto("omega", w.omega);
+  const tcbench::Box omega = tcbench::Box::uniform(n, -w.omega, w.omega);
   tcbench::SeededGenerator generator(o.seed);
   Matrix points(n, o.samples + (1 << n));
   points << tcbench::uniform_points(generator, omega, o.samples), tcbench::box_vertices(omega);
   const double defect = max_defect(problem, lqr, V, points);
   const double gamma =
       o.alpha * Eigen::GeneralizedSelfAdjointEigenSolver<Matrix>(lqr.P, Q).eigenvalues().maxCoeff();
-  const double epsilon = o.omega * o.omega / Q.inverse().diagonal().maxCoeff();
+  const double epsilon = w.omega * w.omega / Q.inverse().diagonal().maxCoeff();
   double vbar = 0.0;
   const Matrix corners = tcbench::box_vertices(problem.system->state_box());
   for (Eigen::Index j = 0; j < corners.cols(); ++j)
@@ -126,12 +133,15 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
       "c_sampled", defect,
       fmt::format("max over {} uniform points and the vertices of [-{}, {}]^nx of [V_f(f(x, Kx)) - V_f(x) + "
                   "l(x, Kx)] / l(x, 0)",
-                  o.samples, o.omega, o.omega));
+                  o.samples, w.omega, w.omega));
   c.set("gamma", gamma, "alpha lambda_max(Q^-1/2 P Q^-1/2) = sup_x V_f(x) / l(x, 0)");
   c.set("epsilon", epsilon, "largest eps with {x'Qx <= eps} inside the check box");
   c.set("vbar", vbar, "max over the state box of l(x, 0)");
   c.checks.push_back({"decrease_on_samples", defect <= 1e-12, -defect,
                       "V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) on every check point; margin = -c_sampled"});
+  // What the horizon rests on (docs/theory.md §8.1): the seed's Theorem 5 with constants on that box.
+  c.bound = tcbench::kSeedTheorem5ReadingB;
+  c.bound_set = tcbench::box_set_text(w.omega, n);
   const double c_used = std::max(defect, 0.0);
   if (!(c_used < 1.0)) {
     c.horizon_source = fmt::format("not computed: c_sampled = {:.3g} >= 1", defect);

@@ -48,6 +48,8 @@ TEST(AdpPi, LinearOrbitalReproducesHewersIteration) {
   ASSERT_GT((K0 - lqr.K).norm(), 1.0);
   AdpPolicyIteration::Options o;
   o.initial_gain = K0;
+  // The seed's Omega: on the larger auto one (0.171) this K0 leaves U from two of the samples.
+  o.omega = 0.12;
   o.tolerance = 1e-11;
   o.eval_samples = 20;
   o.sphere_samples = 2;

@@ -83,10 +83,11 @@ TEST(Avi, LinearOrbitalTendsToTheDareSolution) {
   }
 }
 
-// The defaults of the strategy in optimised builds (the configuration of theory §2.2); in debug builds
-// a reduced one, with a looser tolerance.
+// The defaults of the strategy with the seed's omega = 0.12 in optimised builds (the configuration of
+// theory §2.2 and suites/paper.toml); in debug builds a reduced one, with a looser tolerance.
 ApproximateValueIteration::Options orbital_options() {
   ApproximateValueIteration::Options o;
+  o.omega = 0.12;
   if (!kOptimised) o.tolerance = 0.5;
   return test::orbital_test_options(o);
 }
@@ -136,7 +137,10 @@ TEST(Avi, OrbitalCertificate) {
   // (theory §5.3), vbar = max_X l(x,0) = 4 q x_max^2, horizons from the seed formula.
   test::expect_seed_horizons(cert, c);
   EXPECT_GE(constant(cert, "v_over_l_min"), 1.0 - c);
-  EXPECT_DOUBLE_EQ(constant(cert, "epsilon_omega"), 50.0 * o.omega * o.omega);
+  EXPECT_DOUBLE_EQ(constant(cert, "epsilon_omega"), 50.0 * *o.omega * *o.omega);
+  EXPECT_EQ(cert.bound, kSeedTheorem5ReadingB);
+  EXPECT_EQ(cert.bound_set, "Omega = [-0.12, 0.12]^4");
+  EXPECT_EQ(cert.auto_options_text(), "vbar = 50");
   EXPECT_DOUBLE_EQ(constant(cert, "vbar"), 4 * 50.0 * 0.25);
   EXPECT_EQ(constant(cert, "horizon_b"),
             horizon::seed_horizon(constant(cert, "gamma"), constant(cert, "epsilon"), constant(cert, "vbar"),
@@ -152,7 +156,7 @@ TEST(Avi, SameResultAtOneAndTwoThreads) {
 
 TEST(Avi, OptionsParseValidateAndNameTheField) {
   const auto o = test::expect_learned_defaults<ApproximateValueIteration>();
-  EXPECT_EQ(o.omega, 0.12);
+  EXPECT_FALSE(o.omega.has_value());  // auto (docs/theory.md §8.2)
   EXPECT_EQ(o.seed, ApproximateValueIteration::Options().seed);
   EXPECT_EQ(o.greedy.step_tol, 1e-12);
   const auto o2 = test::parsed<ApproximateValueIteration>(

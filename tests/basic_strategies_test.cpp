@@ -169,7 +169,9 @@ TEST(NoneStrategy, OptionsAreReadAndValidated) {
 
 TEST(LqrStrategy, LinearOrbitalHasZeroDefectAndClosedFormConstants) {
   const Problem p = make_problem("linear-orbital");
-  const TrainedTerminal t = LqrStrategy().train(p);
+  LqrStrategy::Options seed_omega;
+  seed_omega.omega = 0.12;  // the seed's Omega, whose closed forms theory §5.3 gives
+  const TrainedTerminal t = LqrStrategy(seed_omega).train(p);
   const Certificate& c = t.certificate;
   EXPECT_EQ(t.strategy, "lqr");
   const LqrSolution lqr = lqr_at_origin(p);
@@ -199,6 +201,7 @@ TEST(LqrStrategy, OrbitalDefectIsPositiveAndCoversTheVertices) {
   LqrStrategy::Options o;
   o.samples = 300;
   o.check_samples = 300;
+  o.omega = 0.12;
   const Certificate c = LqrStrategy(o).train(p).certificate;
   const LqrSolution lqr = lqr_at_origin(p);
   const double c_lqr = constant(c, "c_lqr");
@@ -229,7 +232,8 @@ TEST(LqrStrategy, OrbitalDefectIsPositiveAndCoversTheVertices) {
 
 TEST(LqrStrategy, OptionsAreReadAndValidated) {
   const auto d = test::parsed<LqrStrategy>({});
-  EXPECT_EQ(d.omega, 0.12);
+  EXPECT_FALSE(d.omega.has_value());  // auto (docs/theory.md §8.2)
+  EXPECT_EQ(test::parsed<LqrStrategy>({{"omega", "0.3"}}).omega, 0.3);
   EXPECT_FALSE(d.vbar.has_value());
   const auto o = test::parsed<LqrStrategy>({{"vbar", "38"}, {"samples", "10"}});
   EXPECT_EQ(o.vbar, 38.0);

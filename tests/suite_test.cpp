@@ -1233,7 +1233,7 @@ TEST(ScenarioIds, CanonicalTextAndHash) {
   EXPECT_THAT(
       text,
       HasSubstr("\nterminal.name=none\nterminal.option.ocp_horizon=60\nterminal.option.ocp_samples=0\n"
-                "terminal.option.omega=0.12\nterminal.option.riccati_steps=1000\nterminal.option.seed=1\n"
+                "terminal.option.omega=auto\nterminal.option.riccati_steps=1000\nterminal.option.seed=1\n"
                 "horizon=5\nx0=0.3,0.2,0,0\nclosed_loop.steps=50\n"));
   EXPECT_THAT(text, HasSubstr("\nsolver.tol=1e-08\n"));
   EXPECT_EQ(scenarios[1].id, fmt::format("{:016x}", fnv1a64(text)));

@@ -100,7 +100,7 @@ Admissibility simulate_initial_law(const Problem& problem, int steps, const Box&
 // Admissibility of h^0 by simulation from every sample of S and E (theory §3 "Needs").
 void check_initial_law(const Problem& problem, const AdpPiOptionFields& o, PiRun& out) {
   const Matrix all = detail::hcat(out.train, out.eval);
-  const Box omega = Box::uniform(problem.nx(), -o.omega, o.omega);
+  const Box omega = Box::uniform(problem.nx(), -out.omega.omega, out.omega.omega);
   std::vector<Admissibility> adm(static_cast<std::size_t>(all.cols()));
   tbb::parallel_for(
       tbb::blocked_range<Eigen::Index>(0, all.cols(), 16), [&](const tbb::blocked_range<Eigen::Index>& r) {
@@ -165,9 +165,11 @@ void improve_policy(const Problem& problem, const AdpPiOptionFields& o, PiState&
 PiRun run_policy_iteration(const Problem& problem, const AdpPolicyIteration::Options& o) {
   const Stopwatch watch;
   PiRun out;
-  out.basis = o.make_basis(AdpPolicyIteration::option_table().strategy(), problem.nx());
+  const std::string& strategy = AdpPolicyIteration::option_table().strategy();
+  out.omega = o.omega_on(problem, strategy);
+  out.basis = o.make_basis(strategy, problem.nx(), out.omega.omega);
   out.initial_gain = initial_gain(problem, o);
-  o.draw_samples(problem.nx(), out.train, out.eval);
+  o.draw_samples(problem.nx(), out.omega.omega, out.train, out.eval);
   check_initial_law(problem, o, out);
 
   PiState s{detail::design_matrix(*out.basis, out.train), detail::design_matrix(*out.basis, out.eval),
@@ -230,7 +232,7 @@ TrainedTerminal certify_policy_iteration(const Problem& problem, const AdpPolicy
        static_cast<double>(r.min_design_rank - r.basis->size()),
        fmt::format("smallest design rank {} of {} features", r.min_design_rank, r.basis->size())});
   auto V = std::make_shared<const BasisTerminalCost>(r.basis, r.w_final());
-  return detail::certified_learned(problem, o, std::move(V), r.c_pi, r.eval, r.run_time_s, watch,
+  return detail::certified_learned(problem, o, r.omega, std::move(V), r.c_pi, r.eval, r.run_time_s, watch,
                                    std::move(t));
 }
 

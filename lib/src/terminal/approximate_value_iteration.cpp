@@ -34,11 +34,13 @@ AviRun run_value_iteration(const Problem& problem, const ApproximateValueIterati
   const Stopwatch watch;
   const int nx = problem.nx();
   AviRun out;
-  out.basis = o.make_basis(ApproximateValueIteration::option_table().strategy(), nx);
+  const std::string& strategy = ApproximateValueIteration::option_table().strategy();
+  out.omega = o.omega_on(problem, strategy);
+  out.basis = o.make_basis(strategy, nx, out.omega.omega);
   const MonomialBasis& basis = *out.basis;
 
   // Sample sets: S first, then E, then the sphere points, all from one generator (theory §1).
-  o.draw_samples(nx, out.train, out.eval);
+  o.draw_samples(nx, out.omega.omega, out.train, out.eval);
 
   const Matrix Phi_S = detail::design_matrix(basis, out.train);
   const Matrix Phi_E = detail::design_matrix(basis, out.eval);
@@ -119,7 +121,8 @@ TrainedTerminal certify_value_iteration(const Problem& problem, const Approximat
                          static_cast<double>(r.design_rank - r.basis->size()),
                          fmt::format("design rank {} of {} features", r.design_rank, r.basis->size())});
   auto V = std::make_shared<const BasisTerminalCost>(r.basis, r.w_star());
-  return detail::certified_learned(problem, o, std::move(V), c, r.eval, r.run_time_s, watch, std::move(t));
+  return detail::certified_learned(problem, o, r.omega, std::move(V), c, r.eval, r.run_time_s, watch,
+                                   std::move(t));
 }
 
 TrainedTerminal train_terminal(const Problem& problem, const ApproximateValueIteration::Options& options) {

@@ -1,5 +1,7 @@
 #include "tcbench/terminal/certificate.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace tcbench {
@@ -33,5 +35,30 @@ std::vector<std::string> Certificate::failed_checks() const {
   }
   return names;
 }
+
+void Certificate::set_auto(const std::string& name, double value) {
+  for (auto& a : auto_options) {
+    if (a.name == name) {
+      a.value = value;
+      return;
+    }
+  }
+  auto_options.push_back({name, value});
+}
+
+std::string Certificate::auto_options_text() const {
+  std::string out;
+  for (const auto& a : auto_options)
+    out += fmt::format("{}{} = {}", out.empty() ? "" : "; ", a.name, a.value);
+  return out;
+}
+
+// Six significant digits: the set names where the constants were measured and groups certificates
+// measured on the same one; the exact value is the option's (auto_options) or a constant's.
+std::string box_set_text(double half_width, int n) {
+  return fmt::format("Omega = [-{:.6g}, {:.6g}]^{}", half_width, half_width, n);
+}
+
+std::string ball_set_text(double epsilon) { return fmt::format("B_eps = {{x'Qx <= {:.6g}}}", epsilon); }
 
 }  // namespace tcbench

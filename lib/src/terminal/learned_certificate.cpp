@@ -275,6 +275,18 @@ std::vector<SelfCheck> lemma2_checks(const Problem& problem, const TerminalCost&
 
 namespace {
 
+// "Omega = [-w, w]^n" for a uniform centred box, else the box's intervals.
+std::string omega_set_text(const Box& omega) {
+  const int n = omega.dim();
+  const bool uniform = n > 0 && (omega.upper.array() == omega.upper(0)).all() &&
+                       (omega.lower.array() == -omega.upper(0)).all();
+  if (uniform) return box_set_text(omega.upper(0), n);
+  std::string out = "Omega =";
+  for (int i = 0; i < n; ++i)
+    out += fmt::format("{} [{:.6g}, {:.6g}]", i == 0 ? "" : " x", omega.lower(i), omega.upper(i));
+  return out;
+}
+
 // vbar of theory §5.1: the option, or max over X of l(x, 0).
 double learned_vbar(const Problem& problem, const CertificationSettings& settings, Certificate& cert) {
   double vbar = 0.0;
@@ -345,7 +357,10 @@ void certify_learned_terminal(const Problem& problem, const TerminalCost& V, dou
                        e.d_at_upper_end ? fmt::format(" (reached the upper end {:.6g})", e.epsilon_d) : ""));
 
   const double vbar = learned_vbar(problem, settings, cert);
+  if (!settings.vbar) cert.set_auto("vbar", vbar);
   set_seed_horizons(g, e, vbar, c, cert);
+  cert.bound = kSeedTheorem5ReadingB;
+  cert.bound_set = omega_set_text(settings.omega);
 
   for (SelfCheck& chk : lemma2_checks(problem, V, c, check_samples, settings.greedy)) {
     cert.checks.push_back(std::move(chk));

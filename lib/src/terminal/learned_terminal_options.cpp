@@ -80,8 +80,8 @@ std::vector<OptionSpec<L>> learned_option_specs(const LearnedOptionTexts& texts)
        check_degrees},
       {"scale_features", "1", "1: scale feature k by omega^-degree for conditioning, 0: plain monomials",
        read_flag, nullptr},
-      number_option<L>("omega", "0.12", "training domain Omega = [-omega, omega]^n (docs/theory.md §1)",
-                       &L::omega, positive()),
+      auto_option<L>("omega", fmt::format("{}; training domain Omega = [-omega, omega]^n", kAutoOmegaRule),
+                     &L::omega, positive()),
       integer_option<L>("train_samples", "80", std::string(texts.train_samples), &L::train_samples,
                         at_least(1)),
       integer_option<L>("eval_samples", "1000", std::string(texts.eval_samples), &L::eval_samples,
@@ -105,9 +105,13 @@ std::vector<OptionSpec<L>> learned_option_specs(const LearnedOptionTexts& texts)
   return specs;
 }
 
-std::shared_ptr<const MonomialBasis> LearnedTerminalOptions::make_basis(std::string_view strategy,
-                                                                        int nx) const {
-  auto basis = std::make_shared<const MonomialBasis>(nx, degrees, scale_features ? omega : 1.0);
+OmegaChoice LearnedTerminalOptions::omega_on(const Problem& problem, std::string_view strategy) const {
+  return choose_omega(problem, omega, strategy);
+}
+
+std::shared_ptr<const MonomialBasis> LearnedTerminalOptions::make_basis(std::string_view strategy, int nx,
+                                                                        double omega_half_width) const {
+  auto basis = std::make_shared<const MonomialBasis>(nx, degrees, scale_features ? omega_half_width : 1.0);
   if (train_samples < basis->size()) {
     throw Error(
         fmt::format("strategy '{}': option 'train_samples' ({}) must be >= the number of basis "
@@ -117,18 +121,19 @@ std::shared_ptr<const MonomialBasis> LearnedTerminalOptions::make_basis(std::str
   return basis;
 }
 
-void LearnedTerminalOptions::draw_samples(int nx, Matrix& train, Matrix& eval) const {
+void LearnedTerminalOptions::draw_samples(int nx, double omega_half_width, Matrix& train,
+                                          Matrix& eval) const {
   SeededGenerator generator(seed);
-  const Box box = Box::uniform(nx, -omega, omega);
+  const Box box = Box::uniform(nx, -omega_half_width, omega_half_width);
   train = uniform_points(generator, box, train_samples);
   eval = uniform_points(generator, box, eval_samples);
   for (const double radius : {1e-3, 1e-2})
     eval = detail::hcat(eval, sphere_points(generator, nx, radius, sphere_samples));
 }
 
-CertificationSettings LearnedTerminalOptions::certification(int nx) const {
+CertificationSettings LearnedTerminalOptions::certification(int nx, double omega_half_width) const {
   CertificationSettings cs;
-  cs.omega = Box::uniform(nx, -omega, omega);
+  cs.omega = Box::uniform(nx, -omega_half_width, omega_half_width);
   cs.rollout_steps = rollout_steps;
   cs.epsilon_directions = epsilon_directions;
   cs.seed = seed;

@@ -35,9 +35,11 @@ Matrix hcat(const Matrix& a, const Matrix& b) {
 }
 
 TrainedTerminal certified_learned(const Problem& problem, const LearnedTerminalOptions& o,
-                                  std::shared_ptr<const BasisTerminalCost> V, double c, const Matrix& eval,
-                                  double run_time_s, const Stopwatch& watch, TrainedTerminal t) {
-  const CertificationSettings cs = o.certification(problem.nx());
+                                  const OmegaChoice& omega, std::shared_ptr<const BasisTerminalCost> V,
+                                  double c, const Matrix& eval, double run_time_s, const Stopwatch& watch,
+                                  TrainedTerminal t) {
+  const CertificationSettings cs = o.certification(problem.nx(), omega.omega);
+  if (omega.automatic) t.certificate.set_auto("omega", omega.omega);
   const Matrix probes = hcat(eval, box_vertices(cs.omega));
   certify_learned_terminal(problem, *V, c, probes, probes, cs, t.certificate);
   t.certificate.set("certification_time_s", watch.wall_s(),

@@ -37,10 +37,12 @@ TrainedTerminal uncertified(const std::string& strategy, bool finished);
 
 /// The learned cost V of a finished run in `t` (whose certificate holds the strategy's own constants
 /// and checks), certified with constant c by certify_learned_terminal on the evaluation set plus the
-/// vertices of Omega; then the constant certification_time_s (measured by `watch`) and the offline
-/// time: the run's `run_time_s` plus the certification's.
+/// vertices of Omega (the run's `omega`, recorded in auto_options when it was auto); then the constant
+/// certification_time_s (measured by `watch`) and the offline time: the run's `run_time_s` plus the
+/// certification's.
 TrainedTerminal certified_learned(const Problem& problem, const LearnedTerminalOptions& o,
-                                  std::shared_ptr<const BasisTerminalCost> V, double c, const Matrix& eval,
-                                  double run_time_s, const Stopwatch& watch, TrainedTerminal t);
+                                  const OmegaChoice& omega, std::shared_ptr<const BasisTerminalCost> V,
+                                  double c, const Matrix& eval, double run_time_s, const Stopwatch& watch,
+                                  TrainedTerminal t);
 
 }  // namespace tcbench::detail

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "tcbench/error.hpp"
@@ -24,11 +26,10 @@ const OptionTable<LqrFiniteTailOptionFields>& option_table_of(std::type_identity
   static const OptionTable<O> table(
       "lqr-tail", "Kohler-Allgower finite tail: cost of M steps of u = Kx on the model",
       OptionMessageStyle::kBare,
-      {integer_option<O>(
-           "tail", "14",
-           "tail length M >= 1 (default: the smallest M with C rho^M <= 1 for the seed's C = 3.66, "
-           "rho = 0.91, docs/theory.md §4.4)",
-           &O::tail, at_least(1)),
+      {auto_option<O>("tail",
+                      "auto: smallest M >= 1 with C rho^M <= 1 for the C, rho measured here, docs/theory.md "
+                      "§8.2; tail length M >= 1",
+                      &O::tail, at_least(1)),
        vbar_option<O>(
            "vbar",
            "vbar of docs/theory.md §4.3; 'auto' = max over the state box of l(x, 0) (the plausible choice of "
@@ -67,8 +68,8 @@ struct TailCertification {
   const Problem& problem;
   const LqrFiniteTailOptionFields& o;
   const LqrSolution& lqr;
-  const LqrFiniteTailCost& cost;
   Certificate& c;
+  int tail = 0;  // M: the option, or its auto value once C and rho are known
   double rho_min = 0.0;
   double eps_one_step = 0.0;
   double eps_ellipsoid = 0.0;
@@ -78,13 +79,23 @@ struct TailCertification {
   lqr_local::DecayFit fit{};
 };
 
+// The constant `tail`, first in the certificate (so that the column order does not depend on the
+// option): NaN while an auto M is not yet known (tail 0), then M and its auto record.
+void set_tail_constant(TailCertification& t) {
+  const bool known = t.tail > 0;
+  t.c.set("tail", known ? t.tail : std::numeric_limits<double>::quiet_NaN(),
+          t.o.tail ? "tail length M (option tail)"
+                   : "tail length M = max(1, tail_min), the auto rule of docs/theory.md §8.2");
+  if (!t.o.tail && known) t.c.set_auto("tail", t.tail);
+}
+
 // Constants of the linearised loop and the closed-form epsilons; false when the certificate ends there.
 bool linear_constants(TailCertification& t) {
   const LqrSolution& lqr = t.lqr;
   const Matrix& Q = t.problem.cost.Q();
   const System& sys = *t.problem.system;
   t.rho_min = lqr.closed_loop_spectral_radius * lqr.closed_loop_spectral_radius;
-  t.c.set("tail", t.o.tail, "tail length M (option tail)");
+  set_tail_constant(t);  // NaN until an auto M is known; first, so that the column order stays
   t.c.set("spectral_radius", lqr.closed_loop_spectral_radius, "max |eig(A + BK)| of the linearisation");
   t.c.set("rho_min", t.rho_min, "rho(A + BK)^2, lower end of the rho grid (docs/theory.md §4.2 step 1)");
   if (!detail::is_positive_definite(Q)) {
@@ -152,17 +163,19 @@ void fit_decay_constants(TailCertification& t) {
   {
     auto [A, B] = linearize_at_origin(*t.problem.system);
     const Matrix A_K = A + B * t.lqr.K;
+    const Matrix W = t.problem.cost.Q() + t.lqr.K.transpose() * t.problem.cost.R() * t.lqr.K;
     const std::vector<double> linear =
-        lqr_local::linear_decay_ratios(A_K, t.cost.W(), t.problem.cost.Q(), o.max_steps, o.decay);
+        lqr_local::linear_decay_ratios(A_K, W, t.problem.cost.Q(), o.max_steps, o.decay);
     t.c.set(
         "C_linear", lqr_local::decay_constant(linear, t.fit.rho),
         "exact C(rho) of the linearisation at the same rho: sup_k rho^-k ||W^1/2 A_K^k Q^-1/2||^2 (theory "
         "§4.2)");
   }
-  t.c.set("C_rho_M", t.fit.C * std::pow(t.fit.rho, o.tail),
+  const int tail_min = lqr_local::min_tail(t.fit.C, t.fit.rho);
+  if (!o.tail) t.tail = std::max(1, tail_min);
+  t.c.set("C_rho_M", t.fit.C * std::pow(t.fit.rho, t.tail),
           "C rho^M; the tail term of N_KA(M) is ln(C rho^M gamma) (docs/theory.md §4.3)");
-  t.c.set("tail_min", lqr_local::min_tail(t.fit.C, t.fit.rho),
-          "smallest M with C rho^M <= 1 (docs/theory.md §4.4)");
+  t.c.set("tail_min", tail_min, "smallest M with C rho^M <= 1 (docs/theory.md §4.4)");
 }
 
 // vbar, N_0 and the horizon N_KA(M) of theory §4.3.
@@ -173,18 +186,19 @@ void set_horizon(TailCertification& t) {
       o.vbar.value_or(lqr_local::max_state_cost(t.problem.cost.Q(), t.problem.system->state_box()));
   c.set("vbar", vbar,
         o.vbar ? "option vbar" : "max over the state box of l(x, 0) (default; docs/theory.md §9 item 1)");
+  if (!o.vbar) c.set_auto("vbar", vbar);
   try {
     c.set("n0", horizon::n0(t.fit.gamma, t.eps, vbar),
           "N_0 = ceil(max{0, (vbar - gamma eps) / eps}) (docs/theory.md §4.3)");
-    c.horizon = horizon::ka_horizon(t.fit.C, t.fit.rho, t.eps, vbar, o.tail);
+    c.horizon = horizon::ka_horizon(t.fit.C, t.fit.rho, t.eps, vbar, t.tail);
     c.horizon_source = fmt::format(
         "N_KA(M) = horizon::ka_horizon(C, rho, epsilon, vbar, M = {}), docs/theory.md §4.3; "
         "epsilon from {}",
-        o.tail, t.sampled ? "sampled trajectories" : "the invariant ellipsoid");
+        t.tail, t.sampled ? "sampled trajectories" : "the invariant ellipsoid");
     if (t.sampled && t.eps_ellipsoid <= t.eps) {
       // B_eps_ellipsoid lies inside B_eps, so C and rho remain valid there.
       c.set("horizon_invariant_ellipsoid",
-            horizon::ka_horizon(t.fit.C, t.fit.rho, t.eps_ellipsoid, vbar, o.tail),
+            horizon::ka_horizon(t.fit.C, t.fit.rho, t.eps_ellipsoid, vbar, t.tail),
             "N_KA(M) with epsilon = epsilon_invariant_ellipsoid and the same C, rho");
     }
   } catch (const Error& e) {
@@ -216,16 +230,43 @@ void add_self_checks(TailCertification& t) {
            check.trajectories, check.inadmissible, check.undecayed, o.max_steps, check.nonfinite)});
 }
 
+// tail = auto where the certificate ended before C and rho: the exact C, rho of the linearised loop (the
+// limit of the measured ones as eps -> 0), which need only Q positive definite.
+int fallback_tail(const TailCertification& t) {
+  const Matrix& Q = t.problem.cost.Q();
+  if (!detail::is_positive_definite(Q)) {
+    throw Error(LqrFiniteTailStrategy::option_table().message(
+        "tail", "= auto needs C and rho, which need Q positive definite; set tail"));
+  }
+  auto [A, B] = linearize_at_origin(*t.problem.system);
+  const Matrix W = Q + t.lqr.K.transpose() * t.problem.cost.R() * t.lqr.K;
+  const lqr_local::DecayFit fit =
+      lqr_local::fit_decay(lqr_local::linear_decay_ratios(A + B * t.lqr.K, W, Q, t.o.max_steps, t.o.decay),
+                           t.rho_min, t.o.rho_grid);
+  return std::max(1, lqr_local::min_tail(fit.C, fit.rho));
+}
+
 }  // namespace
 
 TrainedTerminal train_terminal(const Problem& problem, const LqrFiniteTailStrategy::Options& options) {
   const Stopwatch watch;
   const LqrSolution lqr = lqr_at_origin(problem);
-  auto cost = std::make_shared<LqrFiniteTailCost>(problem.system, problem.cost, lqr.K, options.tail);
-  TrainedTerminal t = detail::trained_terminal(LqrFiniteTailStrategy::option_table().strategy(), cost);
-  TailCertification cert{problem, options, lqr, *cost, t.certificate};
-  if (linear_constants(cert) && choose_epsilon(cert)) {
+  const std::string& strategy = LqrFiniteTailStrategy::option_table().strategy();
+  TrainedTerminal t = detail::trained_terminal(strategy, nullptr);
+  t.certificate.bound = kKohlerAllgowerTail;
+  // tail 0 until an auto M is known: the constant holds NaN meanwhile.
+  TailCertification cert{problem, options, lqr, t.certificate, options.tail.value_or(0)};
+  // The constants C, rho, epsilon do not depend on M, so an auto M can be taken from them.
+  const bool fitted = linear_constants(cert) && choose_epsilon(cert);
+  if (fitted) {
+    t.certificate.bound_set = ball_set_text(cert.eps);
     fit_decay_constants(cert);
+  } else if (!options.tail) {
+    cert.tail = fallback_tail(cert);
+  }
+  set_tail_constant(cert);
+  t.cost = std::make_shared<LqrFiniteTailCost>(problem.system, problem.cost, lqr.K, cert.tail);
+  if (fitted) {
     set_horizon(cert);
     add_self_checks(cert);
   }

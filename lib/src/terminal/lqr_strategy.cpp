@@ -15,6 +15,7 @@
 #include "tcbench/lqr.hpp"
 #include "tcbench/random.hpp"
 #include "tcbench/stopwatch.hpp"
+#include "tcbench/terminal/auto_defaults.hpp"
 #include "tcbench/terminal/local_lqr_analysis.hpp"
 #include "tcbench/terminal/sampling.hpp"
 #include "terminal/strategy_support.hpp"
@@ -25,9 +26,10 @@ const OptionTable<LqrOptionFields>& option_table_of(std::type_identity<LqrOption
   using O = LqrOptionFields;
   static const OptionTable<O> table(
       "lqr", "V_f = x'Px, P the DARE solution of the linearisation at the origin", OptionMessageStyle::kBare,
-      {number_option<O>("omega", "0.12",
-                        "half-width of Omega = [-omega, omega]^nx where c_lqr is measured (AVI's domain)",
-                        &O::omega, positive()),
+      {auto_option<O>("omega",
+                      fmt::format("{}; half-width of Omega = [-omega, omega]^nx where c_lqr is measured",
+                                  kAutoOmegaRule),
+                      &O::omega, positive()),
        integer_option<O>("samples", "1000",
                          "uniform evaluation points of Omega for c_lqr (plus the 2^nx vertices)", &O::samples,
                          at_least(0)),
@@ -83,14 +85,15 @@ struct SampledDefects {
   int invalid = 0;             // samples where the model was not finite
 };
 
-SampledDefects sample_defects(const Problem& problem, const LqrSolution& lqr, const LqrOptionFields& o) {
+SampledDefects sample_defects(const Problem& problem, const LqrSolution& lqr, const LqrOptionFields& o,
+                              double omega) {
   const int n = problem.nx();
-  const Matrix vertices = n > 20 ? Matrix(n, 0) : box_vertices(Box::uniform(n, -o.omega, o.omega));
+  const Matrix vertices = n > 20 ? Matrix(n, 0) : box_vertices(Box::uniform(n, -omega, omega));
   SeededGenerator rng(o.seed);
   SampledDefects s;
   s.vertices = vertices.cols();
   s.points.resize(n, o.samples + vertices.cols());
-  s.points << uniform_cube_points(rng, n, o.omega, o.samples), vertices;
+  s.points << uniform_cube_points(rng, n, omega, o.samples), vertices;
   for (int j = 0; j < s.points.cols(); ++j) {
     const Defect d = lqr_defect(problem, lqr, s.points.col(j));
     if (!d.valid) ++s.invalid;
@@ -126,15 +129,15 @@ double refine_defect(const Problem& problem, const LqrSolution& lqr, double omeg
 }
 
 // c_lqr: the sampled maximum refined from the `refine` largest samples (theory §5.3 item 3).
-double refined_c_lqr(const Problem& problem, const LqrSolution& lqr, const LqrOptionFields& o,
+double refined_c_lqr(const Problem& problem, const LqrSolution& lqr, const LqrOptionFields& o, double omega,
                      SampledDefects& s) {
   double c_lqr = s.c_sampled;
   if (o.refine <= 0 || s.invalid != 0) return c_lqr;
   std::sort(s.ranked.begin(), s.ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   const std::size_t starts = std::min(s.ranked.size(), static_cast<std::size_t>(o.refine));
   for (std::size_t k = 0; k < starts; ++k) {
-    c_lqr = std::max(
-        c_lqr, refine_defect(problem, lqr, o.omega, s.points.col(s.ranked[k].second), s.ranked[k].first));
+    c_lqr = std::max(c_lqr,
+                     refine_defect(problem, lqr, omega, s.points.col(s.ranked[k].second), s.ranked[k].first));
   }
   return c_lqr;
 }
@@ -145,6 +148,7 @@ struct LqrCertification {
   const LqrOptionFields& o;
   const LqrSolution& lqr;
   Certificate& c;
+  OmegaChoice omega;
   double c_lqr = 0.0, c_used = 0.0, gamma = 0.0, eps = 0.0, vbar = 0.0;
 };
 
@@ -161,7 +165,10 @@ void set_decrease_constants(LqrCertification& t, const SampledDefects& s) {
   const LqrOptionFields& o = t.o;
   Certificate& c = t.c;
   t.c_used = std::max(t.c_lqr, 0.0);
-  c.set("omega", o.omega, "Omega = [-omega, omega]^nx");
+  c.set("omega", t.omega.omega,
+        t.omega.automatic ? fmt::format("Omega = [-omega, omega]^nx, omega = {}", kAutoOmegaRule)
+                          : "Omega = [-omega, omega]^nx (option omega)");
+  if (t.omega.automatic) c.set_auto("omega", t.omega.omega);
   c.set("c_lqr_sampled", s.c_sampled,
         fmt::format(
             "max over {} uniform points and {} vertices of Omega of [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / "
@@ -189,7 +196,8 @@ void set_decrease_constants(LqrCertification& t, const SampledDefects& s) {
 void set_ball_constants(LqrCertification& t) {
   const Matrix& Q = t.problem.cost.Q();
   const System& sys = *t.problem.system;
-  const double eps_omega = lqr_local::epsilon_in_box(Q, Box::uniform(t.problem.nx(), -t.o.omega, t.o.omega));
+  const double eps_omega =
+      lqr_local::epsilon_in_box(Q, Box::uniform(t.problem.nx(), -t.omega.omega, t.omega.omega));
   const double eps_one = lqr_local::epsilon_one_step(Q, t.lqr.K, sys.state_box(), sys.input_box());
   t.eps = std::min(eps_omega, eps_one);
   t.c.set("epsilon_omega", eps_omega,
@@ -199,6 +207,7 @@ void set_ball_constants(LqrCertification& t) {
   t.vbar = t.o.vbar.value_or(lqr_local::max_state_cost(Q, sys.state_box()));
   t.c.set("vbar", t.vbar,
           t.o.vbar ? "option vbar" : "max over the state box of l(x, 0) (default; docs/theory.md §9 item 1)");
+  if (!t.o.vbar) t.c.set_auto("vbar", t.vbar);
 }
 
 // The seed's Theorem 5 with c = c_used, where it applies.
@@ -234,7 +243,7 @@ void set_horizon(LqrCertification& t, int invalid) {
 void add_decrease_check(LqrCertification& t) {
   const LqrOptionFields& o = t.o;
   SeededGenerator rng(detail::check_seed(o.seed));
-  const Matrix check = uniform_cube_points(rng, t.problem.nx(), o.omega, o.check_samples);
+  const Matrix check = uniform_cube_points(rng, t.problem.nx(), t.omega.omega, o.check_samples);
   double worst = kInf;
   bool passed = true;
   int evaluated = 0;
@@ -266,9 +275,12 @@ TrainedTerminal train_terminal(const Problem& problem, const LqrStrategy::Option
     c.horizon_source = "not computed: Q is not positive definite, so x'Px / l(x, 0) is unbounded";
     return detail::with_offline_time(std::move(t), watch);
   }
-  SampledDefects samples = sample_defects(problem, lqr, options);
-  LqrCertification cert{problem, options, lqr, c};
-  cert.c_lqr = refined_c_lqr(problem, lqr, options, samples);
+  const OmegaChoice omega = choose_omega(problem, options.omega, LqrStrategy::option_table().strategy());
+  c.bound = kSeedTheorem5ReadingB;
+  c.bound_set = box_set_text(omega.omega, problem.nx());
+  SampledDefects samples = sample_defects(problem, lqr, options, omega.omega);
+  LqrCertification cert{problem, options, lqr, c, omega};
+  cert.c_lqr = refined_c_lqr(problem, lqr, options, omega.omega, samples);
   set_decrease_constants(cert, samples);
   set_ball_constants(cert);
   set_horizon(cert, samples.invalid);

@@ -19,6 +19,7 @@
 #include "tcbench/ocp/ipopt_solver.hpp"
 #include "tcbench/random.hpp"
 #include "tcbench/stopwatch.hpp"
+#include "tcbench/terminal/auto_defaults.hpp"
 #include "tcbench/terminal/local_lqr_analysis.hpp"
 #include "terminal/strategy_support.hpp"
 
@@ -38,8 +39,10 @@ const OptionTable<NoneOptionFields>& option_table_of(std::type_identity<NoneOpti
                          &O::ocp_samples, at_least(0)),
        integer_option<O>("ocp_horizon", "60", "largest horizon k of the sampled recipe", &O::ocp_horizon,
                          at_least(2)),
-       number_option<O>("omega", "0.12", "half-width of Omega = [-omega, omega]^nx for the sampled recipe",
-                        &O::omega, positive()),
+       auto_option<O>(
+           "omega",
+           fmt::format("{}; half-width of Omega = [-omega, omega]^nx for the sampled recipe", kAutoOmegaRule),
+           &O::omega, positive()),
        seed_option<O>("seed", "1", "seed of the sampled points", &O::seed)});
   return table;
 }
@@ -218,10 +221,12 @@ void add_sampled_checks(NoneCertification& t, const SampledGammas& s) {
 void sampled_recipe(NoneCertification& t) {
   const NoneOptionFields& o = t.o;
   const int n = t.problem.nx();
+  const OmegaChoice omega = choose_omega(t.problem, o.omega, NoneStrategy::option_table().strategy());
+  if (omega.automatic) t.c.set_auto("omega", omega.omega);
   SeededGenerator rng(o.seed);
-  const Matrix uniform = uniform_cube_points(rng, n, o.omega, o.ocp_samples);
+  const Matrix uniform = uniform_cube_points(rng, n, omega.omega, o.ocp_samples);
   const Matrix extremal =
-      riccati_extremal_points(t.A, t.B, t.problem.cost.Q(), t.problem.cost.R(), o.ocp_horizon, o.omega);
+      riccati_extremal_points(t.A, t.B, t.problem.cost.Q(), t.problem.cost.R(), o.ocp_horizon, omega.omega);
   Matrix points(n, uniform.cols() + extremal.cols());
   points << uniform, extremal;
   const SampledGammas s = solve_sampled_gammas(t.problem, points, o.ocp_horizon);
@@ -234,7 +239,7 @@ void sampled_recipe(NoneCertification& t) {
   t.c.set("ocp_failures", s.failures, "solves whose status was not usable (left out of the maxima)");
   t.c.set("gamma_sampled_sup", *std::max_element(s.gamma.begin(), s.gamma.end()),
           fmt::format("max over k <= {} and the ocp_points of [-{}, {}]^nx of V_k(x) / l(x, 0) (OCP solves)",
-                      o.ocp_horizon, o.omega, o.omega));
+                      o.ocp_horizon, omega.omega, omega.omega));
   try {
     const int n_sampled = horizon::grune_min_horizon(s.gamma);
     if (n_sampled > 0) {
@@ -285,6 +290,8 @@ TrainedTerminal train_terminal(const Problem& problem, const NoneStrategy::Optio
   }
   auto [A, B] = linearize_at_origin(*problem.system);
   std::vector<double> gammas = riccati_gammas(A, B, Q, problem.cost.R(), options.riccati_steps);
+  c.bound = kGruneAlphaN;
+  c.bound_set = "linearisation at the origin (local)";
   NoneCertification cert{problem, options, A, B, std::move(gammas), c, {}};
   riccati_recipe(cert);
   noting_errors(cert, lqr_decay_recipe);

@@ -47,6 +47,8 @@ namespace tcbench {
 
 /// What the policy iteration itself produced (before certification).
 struct PiRun {
+  /// The half-width of Omega the run trained on (the option, or its auto value).
+  OmegaChoice omega;
   std::shared_ptr<const MonomialBasis> basis;
   Matrix initial_gain;  ///< K of h^0(x) = K x
   /// w_0 .. w_{i_f}: w_i evaluates h^i.

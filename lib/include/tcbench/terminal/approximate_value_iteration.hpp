@@ -44,6 +44,8 @@ namespace tcbench {
 /// What the value iteration itself produced (before certification); returned by
 /// ApproximateValueIteration::run for tests and reports.
 struct AviRun {
+  /// The half-width of Omega the run trained on (the option, or its auto value).
+  OmegaChoice omega;
   std::shared_ptr<const MonomialBasis> basis;
   /// w_0 .. w_{i*+1} (w_0 = 0), weights of the features of `basis`.
   std::vector<Vector> weights;

@@ -15,6 +15,12 @@
 ///    (theoretical / empirical); the report's horizon table and its theoretical-vs-empirical figure.
 ///    Leave it empty where the theory gives none, and say why in horizon_source.
 ///  * horizon_source: certificates.csv and the report's certificate table, verbatim.
+///  * bound, bound_set: certificates.csv columns of the same names, the report's certificate table and
+///    the key of its strategies table, which ranks theoretical horizons only within one (bound, set)
+///    (docs/theory.md §8.1). Leave them empty where the horizon rests on nothing tcbench names; the
+///    report then says "not stated".
+///  * auto_options: certificates.csv `auto_options` ("omega = 0.171356; vbar = 50") and the report's
+///    certificate table: every option that took its problem-derived default, with the value used.
 ///  * checks: certificates.csv `checks_passed` (all passed) and the report's certificate table; each
 ///    check's name, margin and detail are kept with the certificate (`tcbench train`, terminal files).
 ///  * strategy: the strategy's registered name.
@@ -40,6 +46,18 @@ struct SelfCheck {
   std::string detail;
 };
 
+/// An option whose default is derived from the problem ("auto", docs/theory.md §8.2), with the value
+/// training used.
+struct AutoOption {
+  std::string name;
+  double value = 0.0;
+};
+
+/// The bounds of tcbench's built-in certificates, as the `bound` of a certificate names them.
+inline constexpr const char* kSeedTheorem5ReadingB = "seed Thm 5, reading B";
+inline constexpr const char* kKohlerAllgowerTail = "Kohler-Allgower N_KA(M) (reconstructed)";
+inline constexpr const char* kGruneAlphaN = "Grune sharp alpha_N";
+
 struct Certificate {
   std::string strategy;
   std::vector<CertificateConstant> constants;
@@ -47,6 +65,12 @@ struct Certificate {
   std::optional<int> horizon;
   /// The formula or reading that produced `horizon`, e.g. "N_KA(M), theory §4.3".
   std::string horizon_source;
+  /// The theorem and reading `horizon` rests on (kSeedTheorem5ReadingB, ...); empty: not stated.
+  std::string bound;
+  /// The set its constants were measured on: "Omega = [-0.12, 0.12]^4", "B_eps = {x'Qx <= 1.468}",
+  /// "linearisation at the origin"; empty: not stated.
+  std::string bound_set;
+  std::vector<AutoOption> auto_options;
   std::vector<SelfCheck> checks;
 
   void set(const std::string& name, double value, std::string how = {});
@@ -55,6 +79,15 @@ struct Certificate {
   [[nodiscard]] bool checks_passed() const;
   /// The names of the failed checks, in order.
   [[nodiscard]] std::vector<std::string> failed_checks() const;
+  /// Records that option `name` took its automatic default `value` (replacing an earlier record).
+  void set_auto(const std::string& name, double value);
+  /// "omega = 0.171356; tail = 14" (shortest round-trip numbers), empty when no option was auto.
+  [[nodiscard]] std::string auto_options_text() const;
 };
+
+/// "Omega = [-w, w]^n" for the box [-w, w]^n (w in shortest round-trip form).
+std::string box_set_text(double half_width, int n);
+/// "B_eps = {x'Qx <= eps}" (eps in shortest round-trip form).
+std::string ball_set_text(double epsilon);
 
 }  // namespace tcbench

@@ -17,6 +17,8 @@
 
 #include "tcbench/basis.hpp"
 #include "tcbench/linalg.hpp"
+#include "tcbench/problem.hpp"
+#include "tcbench/terminal/auto_defaults.hpp"
 #include "tcbench/terminal/greedy_policy.hpp"
 #include "tcbench/terminal/learned_certificate.hpp"
 #include "tcbench/terminal/option_table.hpp"
@@ -25,9 +27,9 @@ namespace tcbench {
 
 /// The shared fields; their defaults and meanings: learned_option_specs().
 struct LearnedTerminalOptions {
-  std::vector<int> degrees;  ///< exact monomial degrees of the basis
-  bool scale_features;       ///< scale features by omega^-degree
-  double omega;              ///< Omega = [-omega, omega]^nx
+  std::vector<int> degrees;     ///< exact monomial degrees of the basis
+  bool scale_features;          ///< scale features by omega^-degree
+  std::optional<double> omega;  ///< Omega = [-omega, omega]^nx; nullopt: auto (auto_defaults.hpp)
   int train_samples;
   int eval_samples;
   int sphere_samples;  ///< per sphere radius (1e-3 and 1e-2), added to E
@@ -37,14 +39,21 @@ struct LearnedTerminalOptions {
   std::optional<double> vbar;  ///< nullopt: max over X of l(x, 0)
   GreedySettings greedy;
 
-  /// The monomial basis on `nx` states. Throws tcbench::Error when train_samples is below its
-  /// number of functions (the least-squares fit would be ill-posed).
-  [[nodiscard]] std::shared_ptr<const MonomialBasis> make_basis(std::string_view strategy, int nx) const;
-  /// The training set S and the evaluation set E (then the points on the spheres ||x|| = 1e-3 and
-  /// 1e-2 appended to E), drawn in this order from one generator seeded with `seed` (theory §1).
-  void draw_samples(int nx, Matrix& train, Matrix& eval) const;
-  /// The certification step's settings on `nx` states (Omega, probes, vbar, Newton solver).
-  [[nodiscard]] CertificationSettings certification(int nx) const;
+  /// The half-width of Omega on this problem: the option, or the auto rule (throws tcbench::Error
+  /// "strategy 'STRATEGY': omega = auto ..." where that fails). A run resolves it once and keeps it.
+  [[nodiscard]] OmegaChoice omega_on(const Problem& problem, std::string_view strategy) const;
+  /// The monomial basis on `nx` states (features scaled by the half-width `omega` of Omega when
+  /// scale_features is set). Throws tcbench::Error when train_samples is below its number of
+  /// functions (the least-squares fit would be ill-posed).
+  [[nodiscard]] std::shared_ptr<const MonomialBasis> make_basis(std::string_view strategy, int nx,
+                                                                double omega) const;
+  /// The training set S and the evaluation set E on [-omega, omega]^nx (then the points on the spheres
+  /// ||x|| = 1e-3 and 1e-2 appended to E), drawn in this order from one generator seeded with `seed`
+  /// (theory §1).
+  void draw_samples(int nx, double omega, Matrix& train, Matrix& eval) const;
+  /// The certification step's settings on `nx` states and Omega = [-omega, omega]^nx (probes, vbar,
+  /// Newton solver).
+  [[nodiscard]] CertificationSettings certification(int nx, double omega) const;
 
  protected:
   /// The fields are set by the deriving strategy's option table.

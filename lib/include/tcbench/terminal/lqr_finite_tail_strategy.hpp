@@ -21,7 +21,8 @@ namespace tcbench {
 /// The fields of the options of "lqr-tail". Use LqrFiniteTailStrategy::Options: these fields with the
 /// defaults of LqrFiniteTailStrategy::option_table(), where each key's default and meaning are declared.
 struct LqrFiniteTailOptionFields {
-  int tail;
+  /// M; nullopt: auto, max(1, tail_min) with the C, rho of the certificate (docs/theory.md §8.2).
+  std::optional<int> tail;
   /// nullopt: max over the state box of l(x, 0).
   std::optional<double> vbar;
   int samples;
@@ -59,10 +60,14 @@ struct LqrFiniteTailOptionFields {
 ///     l(xi_k, K xi_k) <= C rho^k l(x, 0) with worst margin min_{x,k} [1 - l_k / (C rho^k l(x, 0))];
 ///     "trajectories_admissible" with worst margin -max violation.
 ///
-/// Default tail M = 14: the smallest M with C rho^M <= 1 for the seed's C = 3.66, rho = 0.91 (theory
-/// §4.4), so that the tail term of N_KA does not exceed ln gamma; the certificate also reports tail_min,
-/// the same quantity for the estimated C, rho. Note that when vbar / epsilon < gamma the first term is
-/// ln(vbar / epsilon) < ln gamma and the tail term ln(C rho^M gamma) can still decide N_KA for M >= tail_min.
+/// Default tail M = auto: max(1, tail_min), tail_min the smallest M with C rho^M <= 1 for the C, rho
+/// estimated in step 3 (which do not depend on M), so that the tail term of N_KA does not exceed
+/// ln gamma and V_f itself decreases along Kx on B_eps (docs/theory.md §8.2). For the orbital problem
+/// it is 14, the value the seed's C = 3.66, rho = 0.91 give (theory §4.4). Where the certificate ends
+/// before C and rho (no admissible epsilon), the exact C, rho of the linearised loop give it. Note
+/// that when vbar / epsilon < gamma the first term is ln(vbar / epsilon) < ln gamma and the tail term
+/// ln(C rho^M gamma) can still decide N_KA for M >= tail_min. bound = kKohlerAllgowerTail, bound_set =
+/// B_eps with the chosen epsilon.
 using LqrFiniteTailStrategy = TabledStrategy<LqrFiniteTailOptionFields>;
 const OptionTable<LqrFiniteTailOptionFields>& option_table_of(std::type_identity<LqrFiniteTailOptionFields>);
 TrainedTerminal train_terminal(const Problem& problem, const LqrFiniteTailStrategy::Options& options);

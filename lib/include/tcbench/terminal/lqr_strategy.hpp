@@ -16,8 +16,8 @@ namespace tcbench {
 /// The fields of the options of "lqr". Use LqrStrategy::Options: these fields with the defaults of
 /// LqrStrategy::option_table(), where each key's default and meaning are declared.
 struct LqrOptionFields {
-  /// Half-width of Omega.
-  double omega;
+  /// Half-width of Omega; nullopt: auto (terminal/auto_defaults.hpp).
+  std::optional<double> omega;
   int samples;
   /// Number of largest-defect samples refined by a local search (0 = off).
   int refine;
@@ -38,6 +38,9 @@ struct LqrOptionFields {
 /// nonlinear model it measures the linearisation error of x'Px.
 ///
 /// Constants:
+///  * omega: the option, or auto (auto_omega: the smallest box around the largest B_eps on which Kx is
+///    admissible and converges, docs/theory.md §8.2), recorded as the constant omega and, when auto, in
+///    the certificate's auto_options; bound = kSeedTheorem5ReadingB, bound_set = Omega.
 ///  * c_lqr_sampled = max over the evaluation samples (samples uniform points of Omega = [-omega, omega]^nx
 ///    plus its 2^nx vertices) of [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0); c_lqr = that maximum refined
 ///    by a projected coordinate pattern search in Omega from the `refine` largest samples (theory §5.3

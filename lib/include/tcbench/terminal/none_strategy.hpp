@@ -3,6 +3,7 @@
 /// Strategy "none": V_f = 0, horizon from Grune's sharp alpha_N bound (theory §6).
 
 #include <cstdint>
+#include <optional>
 
 #include "tcbench/problem.hpp"
 #include "tcbench/terminal/option_table.hpp"
@@ -20,8 +21,9 @@ struct NoneOptionFields {
   int ocp_samples;
   /// Largest horizon k of the OCP-based recipe.
   int ocp_horizon;
-  /// Half-width of Omega for the sampled recipe.
-  double omega;
+  /// Half-width of Omega for the sampled recipe; nullopt: auto (terminal/auto_defaults.hpp), resolved
+  /// only when the sampled recipe runs.
+  std::optional<double> omega;
   std::uint64_t seed;
 };
 
@@ -49,6 +51,8 @@ struct NoneOptionFields {
 ///    "riccati_gammas_cover_samples" (gamma_k^sampled <= gamma_k^riccati (1 + 1e-6) for every k, the
 ///    allowance covering the solver tolerance; margin = min_k (gamma_k^riccati - gamma_k^sampled) /
 ///    gamma_k^riccati).
+/// bound = kGruneAlphaN, bound_set "linearisation at the origin (local)": the reported horizon rests on
+/// the Riccati gamma_k, which no set of the nonlinear problem enters.
 /// Always: the self-check "riccati_converges_to_dare" (||P_K - P|| / ||P|| <= 1e-8 at K = riccati_steps).
 using NoneStrategy = TabledStrategy<NoneOptionFields>;
 const OptionTable<NoneOptionFields>& option_table_of(std::type_identity<NoneOptionFields>);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -127,6 +128,34 @@ OptionSpec<O> vbar_option(std::string name, std::string meaning, std::optional<d
                       : std::string("must be 'auto' or a finite number >= 0");
   };
   return option<O>(std::move(name), "auto", std::move(meaning), field, parse, check);
+}
+
+/// An option that is "auto" (nullopt: derived from the problem when the strategy trains,
+/// docs/theory.md §8.2) or a value `check` accepts. `meaning` states the rule first, so that
+/// `tcbench list` shows "KEY=auto (auto: RULE; ...)".
+template <class O, class M, class T>
+OptionSpec<O> auto_option(std::string name, std::string meaning, std::optional<T> M::*field,
+                          ValueCheck<T> check) {
+  OptionSpec<O> spec{std::move(name), "auto", std::move(meaning), nullptr, nullptr};
+  spec.read = [field](const OptionReader& r, const std::string& key, O& o) -> Complaint {
+    const std::string text = r.text(key);
+    if (text == "auto") {
+      o.*field = std::nullopt;
+      return std::nullopt;
+    }
+    T v{};
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(static_cast<double>(v))) {
+      return fmt::format("must be 'auto' or {}, got '{}'",
+                         std::is_integral_v<T> ? "an integer" : "a finite number", text);
+    }
+    o.*field = v;
+    return std::nullopt;
+  };
+  spec.check = [field, check](const O& o) -> Complaint {
+    return o.*field ? check(*(o.*field)) : std::nullopt;
+  };
+  return spec;
 }
 
 /// Strategy `strategy` (its registry name), its `description` for `tcbench list` and its options,
