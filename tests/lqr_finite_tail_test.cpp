@@ -488,14 +488,16 @@ TEST(LqrFiniteTailStrategy, LinearOrbitalCertificateMatchesClosedForms) {
   const double vbar = constant(c, "vbar");
   EXPECT_DOUBLE_EQ(vbar, 50.0);
   ASSERT_TRUE(c.horizon.has_value());
-  EXPECT_EQ(*c.horizon, horizon::ka_horizon(C, rho, eps, vbar, 14));
+  EXPECT_EQ(*c.horizon, horizon::ka_horizon(C, rho, eps, vbar, static_cast<int>(constant(c, "tail"))));
   EXPECT_EQ(constant(c, "n0"), horizon::n0(C / (1 - rho), eps, vbar));
   EXPECT_TRUE(c.checks_passed());
-  // Its own two checks, then the two every strategy gets (the bound applies, V_f >= 0 on X).
-  ASSERT_EQ(c.checks.size(), 4U);
+  // Its own two checks, then the three every strategy gets (the bound applies, V_f >= 0 on X, gamma
+  // bounds the value functions).
+  ASSERT_EQ(c.checks.size(), 5U);
   EXPECT_GE(c.checks[0].worst_margin, 0.0);
   EXPECT_EQ(c.checks[2].name, "horizon_bound_applies");
   EXPECT_EQ(c.checks[3].name, "vf_nonnegative_on_x");
+  EXPECT_EQ(c.checks[4].name, "gamma_bounds_value_functions");
   // Linear model: V_f = x'P_14 x.
   const Vector x = Vector::Constant(4, 0.1);
   EXPECT_GT(t.cost->value(x), 0.0);
@@ -546,13 +548,13 @@ TEST(LqrFiniteTailStrategy, InvariantEllipsoidSourceUsesThatEpsilon) {
   EXPECT_EQ(constant(c, "epsilon"), constant(c, "epsilon_invariant_ellipsoid"));
   ASSERT_TRUE(c.horizon.has_value());
   EXPECT_EQ(*c.horizon, horizon::ka_horizon(constant(c, "C"), constant(c, "rho"), constant(c, "epsilon"),
-                                            constant(c, "vbar"), 14));
+                                            constant(c, "vbar"), static_cast<int>(constant(c, "tail"))));
 }
 
 TEST(LqrFiniteTailStrategy, OptionsAreReadAndValidated) {
   const auto& infos = LqrFiniteTailStrategy::option_infos();
   const auto defaults = LqrFiniteTailStrategy::from(OptionReader("lqr-tail", {}, infos));
-  EXPECT_EQ(defaults.tail, 14);
+  EXPECT_FALSE(defaults.tail.has_value());  // auto (docs/theory.md §8.2)
   EXPECT_FALSE(defaults.vbar.has_value());
   EXPECT_EQ(defaults.samples, LqrFiniteTailStrategy::Options{}.samples);
   EXPECT_EQ(defaults.epsilon_source, "sampled");

@@ -493,12 +493,18 @@ TEST(Report, TablesFailuresAndEnvironment) {
   EXPECT_NE(md.find("```toml\n[suite]\nname = \"fixture\""), std::string::npos);
   // Strategies in suite order (zero before lqr); N = 10 is the largest horizon where all converged.
   // Only grid horizons at and above 5 were tested, so the empirical N is an upper bound.
-  const auto zero_row = s.find("| `zero` | `zero` | n/a | ≤ 10 | n/a | 1.6 | 2/2 | 2 | 4 |");
-  const auto lqr_row = s.find("| `lqr` | `lqr` | 4 | ≤ 5 | 0.8 | 1.06 | 2/2 | 2 | 4 |");
+  // The bound column keys lqr's horizon; the fixture's certificates do not say what it rests on.
+  const auto zero_row = s.find("| `zero` | `zero` | n/a | n/a | ≤ 10 | n/a | 1.6 | 2/2 | 2 | 4 |");
+  const auto lqr_row = s.find("| `lqr` | `lqr` | 4 | [1] | ≤ 5 | 0.8 | 1.06 | 2/2 | 2 | 4 |");
   EXPECT_NE(zero_row, std::string::npos) << s;
   EXPECT_NE(lqr_row, std::string::npos) << s;
   EXPECT_LT(zero_row, lqr_row);
   EXPECT_NE(s.find("cost ratio (N = 10)"), std::string::npos);
+  EXPECT_NE(
+      s.find("Bound: every theoretical N rests on [1] bound not stated, constants on a set not stated."),
+      std::string::npos)
+      << s;
+  EXPECT_NE(s.find("| `bound` | n/a | n/a |"), std::string::npos) << s;
   // Certificates: every constant, 6 significant digits, the horizon as an integer.
   EXPECT_NE(s.find("| `gamma` | n/a | 1.23457 |"), std::string::npos) << s;
   EXPECT_NE(s.find("| `horizon` | n/a | 4 |"), std::string::npos);
@@ -581,7 +587,7 @@ TEST(Report, SaysPlotsWereSkippedWithoutGnuplot) {
               "complete."),
       std::string::npos);
   EXPECT_EQ(md.find("!["), std::string::npos);
-  EXPECT_NE(squash(md).find("| `zero` | `zero` | n/a | ≤ 10 |"), std::string::npos);  // still complete
+  EXPECT_NE(squash(md).find("| `zero` | `zero` | n/a | n/a | ≤ 10 |"), std::string::npos);  // still complete
   EXPECT_TRUE(fs::exists(dir.path() / "plots" / "cost-ratio_lin.gp"));
   EXPECT_FALSE(fs::exists(dir.path() / "plots" / "cost-ratio_lin.svg"));
 }
@@ -648,6 +654,41 @@ TEST(Report, ACertificateThatDoesNotHoldIsSaidInWords) {
   EXPECT_NE(squash(md).find("| `failed_checks` | note "), std::string::npos) << md;
 }
 
+// Horizons of different bounds, or of one bound on different sets, get different keys, and the table
+// says they are not ranked against each other; a gamma that does not bound the values is said in words.
+TEST(Report, TheoreticalHorizonsSayWhatTheyRestOn) {
+  TempDir dir("bounds");
+  write_fixture(dir.path(), fixture_rows());
+  write_file(dir.path() / "certificates.csv",
+             "system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,bound,bound_set,"
+             "auto_options,gamma,value_ratio_max\n"
+             "lin,zero,zero,3,grune,true,,Grune sharp alpha_N,linearisation at the origin (local),,,\n"
+             "lin,lqr,lqr,4,seed,false,gamma_bounds_value_functions,\"seed Thm 5, reading B\","
+             "\"Omega = [-0.5, 0.5]^1\",omega = 0.5; vbar = 1,1.5,2.25\n");
+  write_report(dir.path().string(), no_plots());
+  const std::string md = read_file(dir.path() / "report.md");
+  const std::string s = squash(md);
+  // The theoretical N comes from the fixture's horizons.csv (none for zero), the key from its certificate.
+  EXPECT_NE(s.find("| `zero` | `zero` | n/a | [1] |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `lqr` | `lqr` | 4 | [2] |"), std::string::npos) << s;
+  EXPECT_NE(
+      s.find("Bound: [1] Grune sharp alpha\\_N, constants on linearisation at the origin (local) (`zero`); "
+             "[2] seed Thm 5, reading B, constants on Omega = \\[-0.5, 0.5\\]^1 (`lqr`). Theoretical N and "
+             "conservatism compare only within one bound"),
+      std::string::npos)
+      << s;
+  EXPECT_NE(s.find("are not ranked against each other"), std::string::npos);
+  EXPECT_NE(s.find("| `bound_set` | linearisation at the origin (local) | Omega = \\[-0.5, 0.5\\]^1 |"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(md.find("`lqr` `auto_options`: omega = 0.5; vbar = 1"), std::string::npos) << md;
+  EXPECT_NE(md.find("* The certificate of `lqr` does not hold: its gamma does not bound the value functions "
+                    "V_N' / l(x, 0) on B_eps that its horizon formula needs (largest ratio 2.25), so its "
+                    "theoretical N is not backed."),
+            std::string::npos)
+      << md;
+}
+
 TEST(Report, OptionalFilesMayBeMissing) {
   TempDir dir("minimal");
   write_file(dir.path() / "results.csv", std::string(kResultsHeader) + fixture_rows()[0]);
@@ -658,7 +699,8 @@ TEST(Report, OptionalFilesMayBeMissing) {
   EXPECT_NE(md.find("# tcbench report: tcbench\\_report\\_test\\_minimal\\_"), std::string::npos);
   EXPECT_NE(md.find("environment.json not found"), std::string::npos);
   EXPECT_NE(md.find("certificates.csv not found"), std::string::npos);
-  EXPECT_NE(squash(md).find("| `lqr` | `lqr` | n/a | n/a | n/a | 1.25 | 1/1 |"), std::string::npos) << md;
+  EXPECT_NE(squash(md).find("| `lqr` | `lqr` | n/a | n/a | n/a | n/a | 1.25 | 1/1 |"), std::string::npos)
+      << md;
   EXPECT_NE(md.find("None: every grid scenario converged."), std::string::npos);
 }
 

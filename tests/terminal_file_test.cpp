@@ -70,6 +70,10 @@ TEST_P(RoundTrip, TheLoadedCostIsTheTrainedOneBitForBit) {
   // The certificate, offline times and the text itself survive a second round.
   EXPECT_EQ(loaded.certificate.horizon, trained.certificate.horizon);
   EXPECT_EQ(loaded.certificate.horizon_source, trained.certificate.horizon_source);
+  EXPECT_FALSE(trained.certificate.bound.empty());
+  EXPECT_EQ(loaded.certificate.bound, trained.certificate.bound);
+  EXPECT_EQ(loaded.certificate.bound_set, trained.certificate.bound_set);
+  EXPECT_EQ(loaded.certificate.auto_options_text(), trained.certificate.auto_options_text());
   ASSERT_EQ(loaded.certificate.constants.size(), trained.certificate.constants.size());
   for (std::size_t i = 0; i < trained.certificate.constants.size(); ++i) {
     const double v = trained.certificate.constants[i].value, w = loaded.certificate.constants[i].value;
@@ -136,6 +140,11 @@ TEST(TerminalFile, EveryFieldIsCheckedAndNamed) {
       error_of([](J& j) { j["strategy"]["name"] = "lqrr"; }),
       "f.json: field 'strategy.name': unknown terminal strategy 'lqrr' (valid: none, lqr, lqr-tail, adp-pi, "
       "avi)");
+  // Files written before a certificate named its bound, its set and its auto options still load.
+  EXPECT_EQ(error_of([](J& j) {
+              for (const char* key : {"bound", "bound_set", "auto_options"}) j["certificate"].erase(key);
+            }),
+            "no error");
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"].erase("omega"); }),
             "f.json: field 'strategy.options.omega': missing");
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"]["omega"] = "-1"; }),

@@ -30,6 +30,9 @@ int run_train(const TrainArgs& a) {
     for (const auto& k : c.constants) j[k.name] = json_number(k.value);
     j["horizon"] = c.horizon ? nlohmann::json(*c.horizon) : nlohmann::json(nullptr);
     j["horizon_source"] = c.horizon_source;
+    j["bound"] = c.bound;
+    j["bound_set"] = c.bound_set;
+    j["auto_options"] = c.auto_options_text();
     j["offline_time_s"] = t.offline_time_s;
     j["offline_cpu_s"] = t.offline_cpu_s;
     j["checks_passed"] = c.checks_passed();
@@ -54,6 +57,9 @@ int run_train(const TrainArgs& a) {
   for (const auto& k : c.constants) fmt::print("  {:<22} {:<14.6g} {}\n", k.name, k.value, k.how);
   fmt::print("  {:<22} {:<14} {}\n", "horizon", c.horizon ? std::to_string(*c.horizon) : "none",
              c.horizon_source);
+  fmt::print("  {:<22} {}\n", "bound", c.bound.empty() ? "not stated" : c.bound);
+  fmt::print("  {:<22} {}\n", "bound_set", c.bound_set.empty() ? "not stated" : c.bound_set);
+  if (!c.auto_options.empty()) fmt::print("  {:<22} {}\n", "auto_options", c.auto_options_text());
   for (const auto& s : c.checks) {
     fmt::print("  check {:<36} {} (worst margin {:.3g}) {}\n", s.name, s.passed ? "pass" : "FAIL",
                s.worst_margin, s.detail);

@@ -63,7 +63,8 @@ const std::vector<TableColumn<C>>& certificate_columns_before_constants() {
       columns_of(column("system", &C::system, true), column("terminal", &C::terminal, true),
                  column("strategy", &C::strategy), column("horizon", &C::horizon),
                  column("horizon_source", &C::horizon_source), column("checks_passed", &C::checks_passed),
-                 column("failed_checks", &C::failed_checks));
+                 column("failed_checks", &C::failed_checks), column("bound", &C::bound),
+                 column("bound_set", &C::bound_set), column("auto_options", &C::auto_options));
   return columns;
 }
 

@@ -42,8 +42,14 @@ OrderedJson certificate_json(const Certificate& c) {
                       {"worst_margin", certificate_number(s.worst_margin)},
                       {"detail", s.detail}});
   }
+  OrderedJson auto_options = OrderedJson::array();
+  for (const auto& a : c.auto_options)
+    auto_options.push_back({{"name", a.name}, {"value", certificate_number(a.value)}});
   return {{"horizon", c.horizon ? OrderedJson(*c.horizon) : OrderedJson(nullptr)},
           {"horizon_source", c.horizon_source},
+          {"bound", c.bound},
+          {"bound_set", c.bound_set},
+          {"auto_options", auto_options},
           {"constants", constants},
           {"checks", checks}};
 }
@@ -147,6 +153,13 @@ Certificate read_certificate(const CostFields& root, const std::string& strategy
   out.strategy = strategy;
   if (!c.at("horizon").is_null()) out.horizon = c.integer("horizon", 0, kMaxDimension);
   out.horizon_source = c.text("horizon_source");
+  // Files written before these fields existed have none of them.
+  if (c.has("bound")) out.bound = c.text("bound");
+  if (c.has("bound_set")) out.bound_set = c.text("bound_set");
+  if (c.has("auto_options")) {
+    for (const CostFields& a : c.objects("auto_options"))
+      out.auto_options.push_back({a.text("name"), certificate_value(a, "value")});
+  }
   for (const CostFields& k : c.objects("constants"))
     out.constants.push_back({k.text("name"), certificate_value(k, "value"), k.text("how")});
   for (const CostFields& s : c.objects("checks"))

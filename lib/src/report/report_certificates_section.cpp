@@ -37,6 +37,9 @@ std::vector<Quantity> fixed_quantities() {
       {"horizon",
        [](const CertificateRecord& r) { return format_cell(as_optional(r.horizon), NumberKind::kInteger); }},
       {"horizon_source", [](const CertificateRecord& r) { return r.horizon_source; }, true},
+      {"bound", [](const CertificateRecord& r) { return text_cell(r.bound); }},
+      {"bound_set", [](const CertificateRecord& r) { return text_cell(r.bound_set); }},
+      {"auto_options", [](const CertificateRecord& r) { return r.auto_options; }, true},
       {"checks_passed",
        [](const CertificateRecord& r) { return text_cell(r.checks_passed ? "true" : "false"); }},
       {"failed_checks", [](const CertificateRecord& r) { return r.failed_checks; }, true}};
@@ -86,6 +89,13 @@ std::string invalid_certificates_text(const std::vector<std::string>& terminals,
     std::vector<std::string> why;
     if (r.failed_checks.find("horizon_bound_applies") != std::string::npos)
       why.push_back("its horizon bound does not apply (see its horizon_source)");
+    if (r.failed_checks.find("gamma_bounds_value_functions") != std::string::npos)
+      why.push_back(
+          "its gamma does not bound the value functions V_N' / l(x, 0) on B_eps that its horizon formula "
+          "needs "
+          "(largest ratio " +
+          format_cell(r.constant("value_ratio_max"), NumberKind::kValue) +
+          "), so its theoretical N is not backed");
     if (r.failed_checks.find("vf_nonnegative_on_x") != std::string::npos) {
       const auto vf_min = r.constant("x_box_vf_min");
       const auto below = r.constant("x_box_below_stage_fraction");
@@ -103,7 +113,8 @@ std::string invalid_certificates_text(const std::vector<std::string>& terminals,
     std::stringstream list(r.failed_checks);
     for (std::string name; std::getline(list, name, ';');) {
       while (!name.empty() && name.front() == ' ') name.erase(0, 1);
-      if (name != "horizon_bound_applies" && name != "vf_nonnegative_on_x" && !name.empty())
+      if (name != "horizon_bound_applies" && name != "vf_nonnegative_on_x" &&
+          name != "gamma_bounds_value_functions" && !name.empty())
         others += (others.empty() ? "" : ", ") + markdown_code(name);
     }
     if (!others.empty()) why.push_back("its own checks " + others + " failed");

@@ -2,6 +2,7 @@
 // The sections of report.md, each rendered from the report's inputs (docs/report.md describes them
 // in this order). Private.
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -30,6 +31,14 @@ std::string system_section(ReportContext& c, const std::string& system);
 std::string curves_section(ReportContext& c);
 
 // Parts of system_section.
+/// The bounds behind the theoretical horizons of a system's terminals (docs/theory.md §8.1): per
+/// terminal with a horizon the key "[k]" of its (bound, set), and the legend, which says that rows of
+/// different keys are not ranked against each other. Empty when no certificate has a horizon.
+struct BoundLegend {
+  std::map<std::string, std::string> cell;  ///< terminal -> "[k]"
+  std::string text;
+};
+BoundLegend bound_legend(const ReportContext& c, const std::string& system, const std::vector<Group>& groups);
 std::string certificates_section(const ReportContext& c, const std::string& system,
                                  const std::vector<Group>& groups);
 std::string quadratic_parts_section(const ReportContext& c, const std::string& system,

@@ -32,6 +32,7 @@ std::vector<MarkdownColumn> strategy_columns(bool with_profile, bool with_backen
   const std::string ratio_header = cmp ? fmt::format("cost ratio (N = {})", cmp->horizon) : "cost ratio";
   const std::string converged_header = cmp ? fmt::format("converged (N = {})", cmp->horizon) : "converged";
   for (const auto& col : std::vector<MarkdownColumn>{{"theoretical N", Align::kRight},
+                                                     {"bound"},
                                                      {"empirical N", Align::kRight},
                                                      {"conservatism", Align::kRight},
                                                      {ratio_header, Align::kRight},
@@ -61,13 +62,16 @@ std::string compared_ratio_cell(const Group& g, const Comparison& cmp) {
   return cell;
 }
 
-std::vector<std::string> strategy_row(const Group& g, const HorizonSummary* h, bool with_profile,
-                                      bool with_backend, const std::optional<Comparison>& cmp) {
+std::vector<std::string> strategy_row(const Group& g, const HorizonSummary* h, const BoundLegend& bounds,
+                                      bool with_profile, bool with_backend,
+                                      const std::optional<Comparison>& cmp) {
   std::vector<std::string> row{markdown_code(g.terminal), code_or_na(g.strategy)};
   if (with_profile) row.push_back(code_or_na(g.profile));
   if (with_backend)
     row.push_back(g.rows.empty() ? std::string(kNotAvailable) : code_or_na(g.rows[0]->backend));
   row.push_back(format_cell(h ? as_optional(h->theoretical) : std::nullopt, NumberKind::kInteger));
+  const auto key = bounds.cell.find(g.terminal);
+  row.push_back(key == bounds.cell.end() ? std::string(kNotAvailable) : key->second);
   row.push_back(h && !h->cell.empty() ? h->cell : "n/a");
   row.push_back(format_cell(h ? as_optional(h->conservatism) : std::nullopt, NumberKind::kRatio));
   row.push_back(cmp && !g.rows.empty() ? compared_ratio_cell(g, *cmp) : "n/a");
@@ -112,9 +116,10 @@ std::string strategies_table(const ReportContext& c, const std::string& system,
                              const std::optional<Comparison>& cmp) {
   const bool with_backend = shows_backend(groups);
   MarkdownTable table(strategy_columns(with_profile, with_backend, cmp));
+  const BoundLegend bounds = bound_legend(c, system, groups);
   for (const auto& g : groups)
-    table.add_row(
-        strategy_row(g, c.in.horizon(system, g.terminal, g.profile), with_profile, with_backend, cmp));
+    table.add_row(strategy_row(g, c.in.horizon(system, g.terminal, g.profile), bounds, with_profile,
+                               with_backend, cmp));
   std::string out = "### Strategies\n\n" + table.render() + "\n";
   if (cmp && cmp->everything_converged) {
     out += fmt::format(
@@ -133,7 +138,7 @@ std::string strategies_table(const ReportContext& c, const std::string& system,
         "Cost ratio: not compared, because no tested horizon has a converged initial state common to the "
         "terminals (see the table below for the ratio at each horizon). ";
   }
-  return out + empirical_n_note(c, system, groups) +
+  return out + empirical_n_note(c, system, groups) + bounds.text +
          "Solve times: median over the terminal's grid scenarios of each scenario's per-step median and "
          "95th percentile.\n\n";
 }

@@ -45,6 +45,9 @@ CertificateRecord certificate_record(const Training& t) {
   const Certificate& c = t.trained->certificate;
   r.horizon = c.horizon;
   r.horizon_source = c.horizon_source;
+  r.bound = c.bound;
+  r.bound_set = c.bound_set;
+  r.auto_options = c.auto_options_text();
   r.checks_passed = c.checks_passed();
   for (const auto& name : c.failed_checks()) r.failed_checks += (r.failed_checks.empty() ? "" : "; ") + name;
   for (const auto& k : c.constants) r.constants.emplace_back(k.name, k.value);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "tcbench/random.hpp"
+#include "tcbench/terminal/value_bound_check.hpp"
 
 namespace tcbench {
 namespace {
@@ -58,7 +59,10 @@ void add_state_box_check(const Problem& problem, const TerminalCost& vf, Certifi
 
 void add_common_checks(const Problem& problem, TrainedTerminal& trained) {
   add_horizon_check(trained.certificate);
-  if (trained.cost) add_state_box_check(problem, *trained.cost, trained.certificate);
+  if (trained.cost) {
+    add_state_box_check(problem, *trained.cost, trained.certificate);
+    add_value_bound_check(problem, *trained.cost, trained.certificate);
+  }
 }
 
 }  // namespace tcbench

@@ -165,6 +165,9 @@ struct CertificateRecord {
   std::string horizon_source;
   bool checks_passed = false;
   std::string failed_checks;  ///< the names of the failed self-checks, separated by "; "
+  std::string bound;          ///< the theorem and reading the horizon rests on (Certificate::bound)
+  std::string bound_set;      ///< the set its constants were measured on (Certificate::bound_set)
+  std::string auto_options;   ///< Certificate::auto_options_text(): "omega = 0.171356; vbar = 50"
   /// name -> value, in the certificate's order.
   std::vector<std::pair<std::string, double>> constants;
   std::string error;  ///< why training failed (then there are no constants)

@@ -19,6 +19,8 @@ inline constexpr int kStateBoxSamples = 2000;
 /// - the constants "x_box_vf_min" (min of V_f over the samples of X) and "x_box_below_stage_fraction"
 ///   (the fraction of those samples with V_f(x) < l(x, 0), the lower envelope every value function of
 ///   this stage cost lies above), and the check "vf_nonnegative_on_x" (V_f >= 0 at every sample).
+/// - the check "gamma_bounds_value_functions" (add_value_bound_check, terminal/value_bound_check.hpp):
+///   the certificate's gamma bounds V_N' / l(x, 0) on B_eps for the horizons its bound needs.
 /// An unbounded X (an infinite bound) is not sampled; the check then says so and passes.
 void add_common_checks(const Problem& problem, TrainedTerminal& trained);
 
