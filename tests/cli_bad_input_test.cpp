@@ -264,7 +264,7 @@ TEST_F(BadInput, EveryVerbRefusesBadFlags) {
       {"train --system orbital --terminal avi --set train_samples=-1",
        "strategy 'avi': option 'train_samples' must be >= 1, got -1"},
       {"train --system orbital --terminal avi --set omega=abc",
-       "strategy 'avi': option 'omega' must be a finite number, got 'abc'"},
+       "strategy 'avi': option 'omega' must be 'auto' or a finite number, got 'abc'"},
       {"train --system orbital --terminal lqrr",
        "unknown terminal strategy 'lqrr' (valid: none, lqr, lqr-tail, adp-pi, avi)"},
       {"train --system orbital", "--terminal is required"},

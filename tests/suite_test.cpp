@@ -1341,8 +1341,8 @@ TEST(InitialStates, SamplesAreDeterministicAndInsideTheirBounds) {
   EXPECT_EQ(sa[0][1], -0.21870087821790782);
   EXPECT_EQ(sa[0][3], -0.09868122501141306);
   // A golden id: it changes only with the canonical text's version line or the content it hashes
-  // (last changed when "none" gained its certificate options).
-  EXPECT_EQ(expand(a)[0].id, "99ae3e394c3df593");
+  // (last changed when the default omega of "none" became "auto", docs/theory.md §8.2).
+  EXPECT_EQ(expand(a)[0].id, "24abb9db465e2511");
   EXPECT_EQ(ids_of(expand(a)), ids_of(expand(b)));
 }
 
