@@ -1249,7 +1249,7 @@ TEST(ScenarioIds, CanonicalTextAndHash) {
   EXPECT_THAT(
       text,
       HasSubstr("\nterminal.name=none\nterminal.option.ocp_horizon=60\nterminal.option.ocp_samples=0\n"
-                "terminal.option.omega=0.12\nterminal.option.riccati_steps=1000\nterminal.option.seed=1\n"
+                "terminal.option.omega=auto\nterminal.option.riccati_steps=1000\nterminal.option.seed=1\n"
                 "horizon=5\nx0=0.3,0.2,0,0\nclosed_loop.steps=50\n"));
   EXPECT_THAT(text, HasSubstr("\nsolver.tol=1e-08\n"));
   EXPECT_EQ(scenarios[1].id, fmt::format("{:016x}", fnv1a64(text)));
@@ -1357,8 +1357,8 @@ TEST(InitialStates, SamplesAreDeterministicAndInsideTheirBounds) {
   EXPECT_EQ(sa[0][1], -0.21870087821790782);
   EXPECT_EQ(sa[0][3], -0.09868122501141306);
   // A golden id: it changes only with the canonical text's version line or the content it hashes
-  // (last changed when "none" gained its certificate options).
-  EXPECT_EQ(expand(a)[0].id, "99ae3e394c3df593");
+  // (last changed when the default omega of "none" became "auto", docs/theory.md §8.2).
+  EXPECT_EQ(expand(a)[0].id, "24abb9db465e2511");
   EXPECT_EQ(ids_of(expand(a)), ids_of(expand(b)));
 }
 
