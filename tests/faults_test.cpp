@@ -81,7 +81,7 @@ max_cpu_time = 1e-9
 [[system]]
 name = "orbital"
 params = { x_max = 1.5 }
-initial_states = [[-1, 0, 0, 0], [0.4, -0.4, 0, 0]]
+initial_states = [[0.3, 0.2, 0, 0], [0.4, -0.4, 0, 0]]
 
 [[terminal]]
 name = "lqr"
@@ -98,19 +98,9 @@ void expect_fault_statuses(Rows& rows) {
   ASSERT_EQ(rows.size(), 6u);
   for (const char* profile : {"default", "one-iter", "no-time"}) {
     SCOPED_TRACE(profile);
-    // At r = 0 the very first solve meets a non-finite function value, so the loop has no plan to
-    // fall back on: it stops at step 0, and the reference solve reports the same solver status.
-    auto& singular = rows[{"lqr", profile, "0"}];
-    EXPECT_EQ(singular["status"], "stopped");
-    EXPECT_EQ(singular["converged"], "false");
-    EXPECT_EQ(singular["solver_failures"], "1");
-    EXPECT_EQ(singular["v_inf_status"], "invalid_number_detected");
-    EXPECT_EQ(singular["cost_ratio"], "");
-    // Every failure says why: here the first solve's status at step 0.
-    EXPECT_NE(singular["message"].find("first failed solve at step 0 (invalid_number_detected)"),
-              std::string::npos)
-        << singular["message"];
-    EXPECT_EQ(singular["steps_run"], "0");
+    // Index 0, an ordinary state too, stands where the singular state r = 0 stood: suite validation
+    // now refuses that one (SingularInitialStateIsRefusedAtValidation).
+    EXPECT_NE((rows[{"lqr", profile, "0"}]["status"]), "");
   }
   // The ordinary state: a normal loop with the default profile (30 steps are too few to converge) ...
   EXPECT_EQ((rows[{"lqr", "default", "1"}]["status"]), "not_converged");
@@ -127,9 +117,27 @@ TEST_F(Faults, DomainExitAndIpoptLimitsBecomeStatusesAndTheSweepGoesOn) {
   auto rows = sweep(kSolverFaults);
   expect_fault_statuses(rows);
   const std::string md = report();
-  EXPECT_NE(md.find("| `stopped`             |         5 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| `not_converged`       |         1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `stopped`             |         4 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `not_converged`       |         2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("6 grid scenarios did not converge:"), std::string::npos) << md;
+}
+
+// At r = 0 the orbital model is not finite (r^-3): such an initial state is refused at validation,
+// naming the function, the state and the component, instead of running loops that stop at step 0.
+TEST_F(Faults, ASingularInitialStateIsRefusedAtValidation) {
+  std::string suite = kSolverFaults;
+  suite.replace(suite.find("[[0.3, 0.2, 0, 0]"), 17, "[[-1, 0, 0, 0]");
+  const std::string path = (root_ / "singular.toml").string();
+  std::ofstream(path) << suite;
+  const auto r =
+      run_command(tcbench_binary() + " run " + path + " --out " + (root_ / "refused").string() + " --quiet",
+                  /*merge_stderr=*/true);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(
+      r.out.find("singular.toml:14:19: 'system[0].initial_states[0]': the model of system 'orbital' is not "
+                 "finite at this initial state: f(x, u) is nan in x3 at x = [-1, 0, 0, 0], u = [0, 0]"),
+      std::string::npos)
+      << r.out;
 }
 
 // The same faults on the Riccati back end (every profile, by tcbench run --backend): the same statuses,
@@ -146,12 +154,11 @@ TEST_F(Faults, AScenarioTimeLimitStopsTheLoopWithItsOwnStatus) {
   auto rows = sweep(suite);
   ASSERT_EQ(rows.size(), 6u);
   // The ordinary state's first solve takes far longer than a microsecond, so the loop stops before
-  // step 1 at the latest; the singular state stops (solver failure) before the limit matters.
+  // step 1 at the latest; index 0 is an ordinary state too.
   auto& limited = rows[{"lqr", "default", "1"}];
   EXPECT_EQ(limited["status"], "time_limit");
   EXPECT_EQ(limited["converged"], "false");
   EXPECT_EQ(limited["v_inf_status"], "success");  // the reference solve is not limited
-  EXPECT_EQ((rows[{"lqr", "default", "0"}]["status"]), "stopped");
   // Which of the two limits ends the no-time profile's loop (its per-solve max_cpu_time or the
   // scenario limit) depends on timing, so the report is checked against the rows, not a fixed count.
   std::size_t limited_rows = 0;

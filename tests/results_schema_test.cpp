@@ -77,6 +77,8 @@ TEST(ResultsSchema, ColumnsAreTheDocumentedOnes) {
                                           "max_constraint_violation",
                                           "solver_failures",
                                           "ipopt_iterations_median",
+                                          "slow",
+                                          "more_steps",
                                           "message",
                                           "solve_time_median_s",
                                           "solve_time_p95_s",
@@ -88,7 +90,8 @@ TEST(ResultsSchema, ColumnsAreTheDocumentedOnes) {
   EXPECT_EQ(horizons_header(),
             (std::vector<std::string>{"system", "terminal", "strategy", "solver_profile", "x0_index", "goal",
                                       "method", "horizons_tested", "closed_loops", "min_horizon", "bound",
-                                      "monotonicity", "violated_at", "theoretical_horizon", "conservatism"}));
+                                      "monotonicity", "violated_at", "steps_limited", "theoretical_horizon",
+                                      "conservatism"}));
 }
 
 TEST(ResultsSchema, OnlyTimingsEndInSeconds) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "tcbench/error.hpp"
 #include "tcbench/non_finite.hpp"
 #include "tcbench/stopwatch.hpp"
 
@@ -62,6 +63,17 @@ std::string row_message(const ClosedLoopResult& loop, const ClosedLoopSettings& 
                      to_string(reference.status), kNonFiniteModelMarker, reference.non_finite);
 }
 
+// A terminal cost that is not finite at x0 fails the first solve of every loop from there (a cold
+// start puts every state, x_N too, at x0): said up front, by function and component, rather than as
+// a failed solve. Checked here, in the process that runs the loop, so that a terminal cost that
+// crashes when evaluated crashes a worker, not the sweep.
+void check_terminal_at_x0(const TerminalCost& terminal, const Scenario& s) {
+  if (const auto bad = first_non_finite_of_terminal(terminal, s.x0)) {
+    throw Error(fmt::format("{}{} (terminal '{}' at initial state {}, checked before its closed loops)",
+                            kNonFiniteModelMarker, describe(*bad), s.terminal_label, s.x0_index));
+  }
+}
+
 double total_mumps_wait(const ClosedLoopResult& loop) {
   double wait = 0.0;
   for (const auto& step : loop.steps) wait += step.mumps_wait_s;
@@ -74,6 +86,7 @@ ScenarioOutcome run_scenario(const Scenario& scenario, const Problem& problem, c
                              OcpSolver& solver, const ReferenceResult& reference,
                              const ScenarioRunOptions& options) {
   const Stopwatch watch;
+  check_terminal_at_x0(terminal, scenario);
   ScenarioOutcome out{scenario_record(scenario), {}};
   const int repeats = std::max(1, options.repeats);
   std::vector<double> medians, p95s, cpus, waits;

@@ -229,7 +229,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
 
   for (const auto& sys : spec.systems) c.problems.push_back(make_problem(sys.name, sys.resolved_params));
   const detail::Trainings trainings =
-      detail::train_all(all_needed(shard, my_searches), c.problems, spec.systems, options.stop, observer);
+      detail::train_all(all_needed(shard, my_searches), c.problems, options.stop, observer);
 
   if (observer) observer->on_start(todo.size(), summary.skipped, my_searches.size());
   tbb::task_arena arena(summary.threads);

@@ -1,28 +1,6 @@
 #include "sweep/training.hpp"
 
-#include <fmt/format.h>
-
-#include "tcbench/non_finite.hpp"
-
 namespace tcbench::detail {
-namespace {
-
-// V_f and its derivatives at every initial state of the system: a cost that is not finite there fails
-// the first solve of every loop from that state (a cold start puts x_N at x0), so the suite is refused
-// there, at the place of its initial states, rather than as failed solves. Empty when all are finite.
-std::string non_finite_at_initial_states(const TerminalCost& cost, const SystemSpec& system) {
-  const auto& states = system.initial_states.states;
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    if (const auto bad = first_non_finite_of_terminal(cost, states[i])) {
-      return fmt::format("{}: initial state {} of system '{}': {}{}",
-                         system.initial_states.location.to_string(), i, system.label, kNonFiniteModelMarker,
-                         describe(*bad));
-    }
-  }
-  return {};
-}
-
-}  // namespace
 
 const Training* Trainings::find(const std::string& system, const std::string& terminal) const {
   for (const auto& t : list) {
@@ -32,8 +10,7 @@ const Training* Trainings::find(const std::string& system, const std::string& te
 }
 
 Trainings train_all(const std::vector<Scenario>& scenarios, const std::vector<Problem>& problems,
-                    const std::vector<SystemSpec>& systems, const std::atomic<bool>* stop,
-                    SweepObserver* observer) {
+                    const std::atomic<bool>* stop, SweepObserver* observer) {
   Trainings out;
   for (const auto& s : scenarios) {
     // Training can take minutes; a stop request ends it here and the scenario loop starts nothing.
@@ -48,11 +25,6 @@ Trainings train_all(const std::vector<Scenario>& scenarios, const std::vector<Pr
           s.terminal_file
               ? restore_trained_terminal(*s.terminal_file, problems[s.system_index])
               : make_strategy(s.terminal_name, s.terminal_options)->train(problems[s.system_index]));
-      if (auto why = non_finite_at_initial_states(*t.trained->cost, systems.at(s.system_index));
-          !why.empty()) {
-        t.trained.reset();
-        t.error = std::move(why);
-      }
     } catch (const std::exception& e) {
       t.error = e.what();
     }

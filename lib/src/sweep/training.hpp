@@ -11,7 +11,6 @@
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/problem.hpp"
 #include "tcbench/suite/scenario.hpp"
-#include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/sweeper.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -33,12 +32,9 @@ struct Trainings {
 };
 
 /// Trains what `scenarios` need, in their order; a failure is recorded, not thrown. Stops early
-/// (leaving later ones untrained) once `stop` is set. A trained cost that is not finite at one of its
-/// system's initial states (`systems`, by Scenario::system_index) is a failed training, its error
-/// naming the initial states' place in the suite file, the state, and the function and component.
+/// (leaving later ones untrained) once `stop` is set.
 Trainings train_all(const std::vector<Scenario>& scenarios, const std::vector<Problem>& problems,
-                    const std::vector<SystemSpec>& systems, const std::atomic<bool>* stop,
-                    SweepObserver* observer);
+                    const std::atomic<bool>* stop, SweepObserver* observer);
 
 /// The certificates.csv row of a training.
 CertificateRecord certificate_record(const Training& t);
