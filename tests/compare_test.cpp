@@ -527,6 +527,20 @@ TEST(DirectoryComparison, AColumnAddedAfterTheBaseWasWrittenIsNamedNotADifferenc
   EXPECT_NE(text.find("added to results.csv after the base was written (not compared): slow, more_steps"),
             std::string::npos)
       << text;
+  // certificates.csv: its new fixed columns and the constants every certificate gets are declared; a
+  // strategy's own constant that only the new file has is still compared (as empty in the base).
+  const auto certificate = compare_dirs(
+      kOutput, {{"certificates.csv",
+                 "system,terminal,strategy,bound,horizon_audit,gamma,horizon_a,value_ratio_max,error,"
+                 "offline_time_s\norbital,lqr,lqr,seed,failed,2.5,,28.6,,0.01\n"}});
+  EXPECT_EQ(certificate.difference_count(), 0u);
+  EXPECT_EQ(certificate.tables[1].added_columns,
+            (std::vector<std::string>{"bound", "horizon_audit", "value_ratio_max"}));
+  EXPECT_EQ(compare_dirs(kOutput, {{"certificates.csv",
+                                    "system,terminal,strategy,gamma,horizon_a,c_own,error,offline_time_s\n"
+                                    "orbital,lqr,lqr,2.5,,0.3,,0.01\n"}})
+                .difference_count(),
+            1u);
   const auto unknown = compare_dirs(
       kOutput, {{"results.csv",
                  "scenario_id,status,closed_loop_cost,sloww,scenario_wall_s\na1,converged,1.5,true,0.2\n"}});

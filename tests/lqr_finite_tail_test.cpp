@@ -493,11 +493,12 @@ TEST(LqrFiniteTailStrategy, LinearOrbitalCertificateMatchesClosedForms) {
   EXPECT_TRUE(c.checks_passed());
   // Its own two checks, then the three every strategy gets (the bound applies, V_f >= 0 on X, gamma
   // bounds the value functions).
-  ASSERT_EQ(c.checks.size(), 5U);
+  ASSERT_EQ(c.checks.size(), 4U);
   EXPECT_GE(c.checks[0].worst_margin, 0.0);
   EXPECT_EQ(c.checks[2].name, "horizon_bound_applies");
   EXPECT_EQ(c.checks[3].name, "vf_nonnegative_on_x");
-  EXPECT_EQ(c.checks[4].name, "gamma_bounds_value_functions");
+  ASSERT_EQ(c.audits.size(), 1U);
+  EXPECT_EQ(c.audits[0].name, "gamma_bounds_value_functions");
   // Linear model: V_f = x'P_14 x.
   const Vector x = Vector::Constant(4, 0.1);
   EXPECT_GT(t.cost->value(x), 0.0);

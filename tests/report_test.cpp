@@ -661,16 +661,17 @@ TEST(Report, TheoreticalHorizonsSayWhatTheyRestOn) {
   write_fixture(dir.path(), fixture_rows());
   write_file(dir.path() / "certificates.csv",
              "system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,bound,bound_set,"
-             "auto_options,gamma,value_ratio_max\n"
-             "lin,zero,zero,3,grune,true,,Grune sharp alpha_N,linearisation at the origin (local),,,\n"
-             "lin,lqr,lqr,4,seed,false,gamma_bounds_value_functions,\"seed Thm 5, reading B\","
-             "\"Omega = [-0.5, 0.5]^1\",omega = 0.5; vbar = 1,1.5,2.25\n");
+             "auto_options,horizon_audit,gamma,value_ratio_max,value_ratio_horizon\n"
+             "lin,zero,zero,3,grune,true,,Grune sharp alpha_N,linearisation at the origin (local),,"
+             "not checked,,,\n"
+             "lin,lqr,lqr,4,seed,true,,\"seed Thm 5, reading B\","
+             "\"Omega = [-0.5, 0.5]^1\",omega = 0.5; vbar = 1,failed,1.5,2.25,8\n");
   write_report(dir.path().string(), no_plots());
   const std::string md = read_file(dir.path() / "report.md");
   const std::string s = squash(md);
   // The theoretical N comes from the fixture's horizons.csv (none for zero), the key from its certificate.
   EXPECT_NE(s.find("| `zero` | `zero` | n/a | [1] |"), std::string::npos) << s;
-  EXPECT_NE(s.find("| `lqr` | `lqr` | 4 | [2] |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `lqr` | `lqr` | 4 | [2] not backed |"), std::string::npos) << s;
   EXPECT_NE(
       s.find("Bound: [1] Grune sharp alpha\\_N, constants on linearisation at the origin (local) (`zero`); "
              "[2] seed Thm 5, reading B, constants on Omega = \\[-0.5, 0.5\\]^1 (`lqr`). Theoretical N and "
@@ -682,11 +683,16 @@ TEST(Report, TheoreticalHorizonsSayWhatTheyRestOn) {
             std::string::npos)
       << s;
   EXPECT_NE(md.find("`lqr` `auto_options`: omega = 0.5; vbar = 1"), std::string::npos) << md;
-  EXPECT_NE(md.find("* The certificate of `lqr` does not hold: its gamma does not bound the value functions "
-                    "V_N' / l(x, 0) on B_eps that its horizon formula needs (largest ratio 2.25), so its "
-                    "theoretical N is not backed."),
-            std::string::npos)
+  // The audit judges the horizon, not the cost: the certificate holds, its horizon is not backed.
+  EXPECT_EQ(md.find("The certificate of `lqr` does not hold"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("* The theoretical N = 4 of `lqr` is not backed: its gamma (1.5) does not bound the value "
+              "functions V_N' / l(x, 0) on B_eps that its horizon formula needs (largest ratio 2.25 at "
+              "N' = 8)."),
+      std::string::npos)
       << md;
+  EXPECT_NE(s.find("`not backed`: tcbench's audit found"), std::string::npos) << s;
+  EXPECT_NE(s.find("| `horizon_audit` | not checked | failed |"), std::string::npos) << s;
 }
 
 TEST(Report, OptionalFilesMayBeMissing) {

@@ -181,6 +181,7 @@ TEST(ResultsSchema, CertificatesJoinTheirConstantsInFirstSeenOrder) {
                               "seed Thm 5, reading B",
                               "Omega = [-0.12, 0.12]^4",
                               "",
+                              "passed",
                               {{"gamma", 29.1}, {"epsilon", 0.72}},
                               "",
                               0.001,
@@ -195,17 +196,18 @@ TEST(ResultsSchema, CertificatesJoinTheirConstantsInFirstSeenOrder) {
                                "",
                                "B_eps = {x'Qx <= 1.468}",
                                "tail = 14; vbar = 50",
+                               "failed",
                                {{"C", 3.7}, {"gamma", 40.7}},
                                "",
                                0.2,
                                0.2};
   const CertificateRecord failed{
-      "orbital",        "avi",          "avi",         std::nullopt, "", false, "", "", "", "", {},
+      "orbital",        "avi",          "avi",         std::nullopt, "", false, "", "", "", "", "", {},
       "no convergence", kMissingNumber, kMissingNumber};
   const std::string text = certificates_text({lqr, tail, failed});
   EXPECT_EQ(text.substr(0, text.find('\n')),
             "system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,bound,bound_set,"
-            "auto_options,gamma,epsilon,C,error,offline_time_s,offline_cpu_s");
+            "auto_options,horizon_audit,gamma,epsilon,C,error,offline_time_s,offline_cpu_s");
   const auto back = read_certificate_records(read_csv_string(text, "certificates.csv"));
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(certificates_text(back), text);
@@ -217,13 +219,15 @@ TEST(ResultsSchema, CertificatesJoinTheirConstantsInFirstSeenOrder) {
   EXPECT_EQ(back[0].bound_set, "Omega = [-0.12, 0.12]^4");
   EXPECT_EQ(back[1].bound_set, "B_eps = {x'Qx <= 1.468}");
   EXPECT_EQ(back[1].auto_options, "tail = 14; vbar = 50");
-  // A file of an older tcbench has none of the three columns: they read as empty.
+  EXPECT_EQ(back[1].horizon_audit, "failed");
+  // A file of an older tcbench has none of the four columns: they read as empty.
   const auto old = read_certificate_records(
       read_csv_string("system,terminal,strategy,horizon,horizon_source,checks_passed,failed_checks,gamma\n"
                       "orbital,lqr,lqr,138,seed B,true,,29.1\n",
                       "certificates.csv"));
   ASSERT_EQ(old.size(), 1u);
   EXPECT_EQ(old[0].bound, "");
+  EXPECT_EQ(old[0].horizon_audit, "");
   EXPECT_EQ(old[0].constant("gamma"), 29.1);
   EXPECT_EQ(old[0].constants.size(), 1u);
 }
@@ -247,7 +251,7 @@ TEST(MinimalHorizons, ReadOffTheGridPerInitialState) {
   std::vector<ResultRecord> rows{loop("t", 5, 0, true),   loop("t", 5, 1, true),  loop("t", 10, 0, true),
                                  loop("t", 10, 1, false), loop("t", 20, 0, true), loop("t", 20, 1, true),
                                  loop("t", 40, 1, true),  loop("t", 40, 0, true), loop("u", 40, 0, false)};
-  const CertificateRecord cert{"s", "t", "t", 60, "", true, "", "", "", "", {}, "", 0.0, 0.0};
+  const CertificateRecord cert{"s", "t", "t", 60, "", true, "", "", "", "", "", {}, "", 0.0, 0.0};
   const auto h = grid_minimal_horizons(rows, {cert});
   ASSERT_EQ(h.size(), 3u);
   EXPECT_EQ(h[0].terminal, "t");

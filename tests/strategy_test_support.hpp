@@ -51,6 +51,14 @@ inline const SelfCheck& check(const Certificate& c, const std::string& name) {
   return *found;
 }
 
+/// The certificate's audit `name` (Certificate::audits); throws tcbench::Error when there is none.
+inline const SelfCheck& audit(const Certificate& c, const std::string& name) {
+  const auto it =
+      std::find_if(c.audits.begin(), c.audits.end(), [&](const SelfCheck& s) { return s.name == name; });
+  if (it == c.audits.end()) throw Error("no audit " + name);
+  return *it;
+}
+
 /// Prints the offline times, horizon, constants and checks as "[ info ]" lines.
 inline void print_certificate(const TrainedTerminal& t) {
   std::printf("[ info ] %s: offline %.2f s (cpu of the calling thread %.2f s), horizon %d (%s)\n",

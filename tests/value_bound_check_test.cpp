@@ -60,7 +60,7 @@ TEST(ValueBoundCheck, AGammaTakenAtHorizonZeroFailsWhenTheValuesGrow) {
   const QuadraticTerminalCost half(0.5 * lqr.P);
   Certificate c = claimed(0.5 * lqr_local::max_generalized_eigenvalue(lqr.P, p.cost.Q()), eps);
   add_value_bound_check(p, half, c);
-  const SelfCheck& check = test::check(c, "gamma_bounds_value_functions");
+  const SelfCheck& check = test::audit(c, "gamma_bounds_value_functions");
   EXPECT_FALSE(check.passed);
   EXPECT_LT(check.worst_margin, 0.0);
   EXPECT_THAT(check.detail, HasSubstr("gamma does not bound the value functions"));
@@ -68,6 +68,9 @@ TEST(ValueBoundCheck, AGammaTakenAtHorizonZeroFailsWhenTheValuesGrow) {
   EXPECT_NEAR(test::constant(c, "value_ratio_max"), exact, 1e-6 * exact);
   EXPECT_EQ(test::constant(c, "value_ratio_horizon"), 32.0);  // the values grow with N'
   EXPECT_NEAR(check.worst_margin, (*c.get("gamma") - exact) / *c.get("gamma"), 1e-6);
+  // An audit of the horizon, not a check of the cost: the horizon is not backed, the checks still pass.
+  EXPECT_EQ(c.horizon_audit(), "failed");
+  EXPECT_TRUE(c.checks_passed());
 }
 
 TEST(ValueBoundCheck, TheLqrGammaBoundsEveryHorizonOnALinearModel) {
@@ -77,15 +80,16 @@ TEST(ValueBoundCheck, TheLqrGammaBoundsEveryHorizonOnALinearModel) {
   // V_N' = x'Px for every N' (the DARE), so lambda_max(P; Q) bounds them all.
   Certificate c = claimed(lqr_local::max_generalized_eigenvalue(lqr.P, p.cost.Q()), 2.0);
   add_value_bound_check(p, vf, c);
-  const SelfCheck& check = test::check(c, "gamma_bounds_value_functions");
+  const SelfCheck& check = test::audit(c, "gamma_bounds_value_functions");
   EXPECT_TRUE(check.passed) << check.detail;
   EXPECT_GE(check.worst_margin, 0.0);
   const double exact = closed_form_ratio(p, lqr.P, 2.0);
   EXPECT_NEAR(test::constant(c, "value_ratio_max"), exact, 1e-6 * exact);
+  EXPECT_EQ(c.horizon_audit(), "passed");
   // The same gamma one percent too small fails.
   Certificate low = claimed(0.99 * exact, 2.0);
   add_value_bound_check(p, vf, low);
-  EXPECT_FALSE(test::check(low, "gamma_bounds_value_functions").passed);
+  EXPECT_FALSE(test::audit(low, "gamma_bounds_value_functions").passed);
 }
 
 TEST(ValueBoundCheck, CertificatesWithoutASingleGammaAreNotChecked) {
@@ -94,25 +98,30 @@ TEST(ValueBoundCheck, CertificatesWithoutASingleGammaAreNotChecked) {
   Certificate none;
   none.horizon = 3;
   add_value_bound_check(p, zero, none);
-  EXPECT_TRUE(test::check(none, "gamma_bounds_value_functions").passed);
-  EXPECT_THAT(test::check(none, "gamma_bounds_value_functions").detail, HasSubstr("not checked"));
+  EXPECT_TRUE(test::audit(none, "gamma_bounds_value_functions").passed);
+  EXPECT_THAT(test::audit(none, "gamma_bounds_value_functions").detail, HasSubstr("not checked"));
   EXPECT_FALSE(none.get("value_ratio_max").has_value());
+  EXPECT_EQ(none.horizon_audit(), "not checked");
   Certificate no_horizon = claimed(1.0, 1.0);
   no_horizon.horizon.reset();
   add_value_bound_check(p, zero, no_horizon);
-  EXPECT_THAT(test::check(no_horizon, "gamma_bounds_value_functions").detail,
+  EXPECT_THAT(test::audit(no_horizon, "gamma_bounds_value_functions").detail,
               HasSubstr("no theoretical horizon"));
+  EXPECT_EQ(no_horizon.horizon_audit(), "");  // nothing to back
 }
 
 TEST(ValueBoundCheck, EveryTabledStrategyGetsIt) {
   const Problem p = make_problem("double-integrator");
   const Certificate lqr =
       make_strategy("lqr", {{"samples", "100"}, {"check_samples", "100"}})->train(p).certificate;
-  EXPECT_TRUE(test::check(lqr, "gamma_bounds_value_functions").passed)
-      << test::check(lqr, "gamma_bounds_value_functions").detail;
+  EXPECT_TRUE(test::audit(lqr, "gamma_bounds_value_functions").passed)
+      << test::audit(lqr, "gamma_bounds_value_functions").detail;
   EXPECT_TRUE(lqr.get("value_ratio_max").has_value());
+  EXPECT_EQ(lqr.horizon_audit(), "passed");
+  EXPECT_TRUE(std::none_of(lqr.checks.begin(), lqr.checks.end(),
+                           [](const SelfCheck& s) { return s.name == "gamma_bounds_value_functions"; }));
   const Certificate none = make_strategy("none")->train(p).certificate;
-  EXPECT_THAT(test::check(none, "gamma_bounds_value_functions").detail, HasSubstr("not checked"));
+  EXPECT_THAT(test::audit(none, "gamma_bounds_value_functions").detail, HasSubstr("not checked"));
 }
 
 }  // namespace

@@ -41,14 +41,19 @@ int run_train(const TrainArgs& a) {
     for (const auto& k : c.constants)
       constants.push_back({{"name", k.name}, {"value", json_number(k.value)}, {"how", k.how}});
     j["constants"] = constants;
-    nlohmann::json checks = nlohmann::json::array();
-    for (const auto& s : c.checks) {
-      checks.push_back({{"name", s.name},
-                        {"passed", s.passed},
-                        {"worst_margin", json_number(s.worst_margin)},
-                        {"detail", s.detail}});
-    }
-    j["checks"] = checks;
+    const auto checks_json = [](const std::vector<SelfCheck>& list) {
+      nlohmann::json out = nlohmann::json::array();
+      for (const auto& s : list) {
+        out.push_back({{"name", s.name},
+                       {"passed", s.passed},
+                       {"worst_margin", json_number(s.worst_margin)},
+                       {"detail", s.detail}});
+      }
+      return out;
+    };
+    j["checks"] = checks_json(c.checks);
+    j["horizon_audit"] = c.horizon_audit();
+    j["audits"] = checks_json(c.audits);
     if (!a.save.empty()) j["saved_to"] = a.save;
     fmt::print("{}\n", j.dump(2));
     return kExitOk;
@@ -64,6 +69,13 @@ int run_train(const TrainArgs& a) {
     fmt::print("  check {:<36} {} (worst margin {:.3g}) {}\n", s.name, s.passed ? "pass" : "FAIL",
                s.worst_margin, s.detail);
   }
+  // Audits judge the theoretical horizon, not the trained cost: a FAIL here says the horizon is not
+  // backed while the checks above may all pass.
+  for (const auto& s : c.audits) {
+    fmt::print("  audit {:<36} {} (worst margin {:.3g}) {}\n", s.name, s.passed ? "pass" : "FAIL",
+               s.worst_margin, s.detail);
+  }
+  if (c.horizon) fmt::print("  {:<22} {}\n", "horizon_audit", c.horizon_audit());
   if (!a.save.empty()) fmt::print("  saved to {}\n", a.save);
   return kExitOk;
 }

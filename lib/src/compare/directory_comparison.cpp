@@ -11,14 +11,16 @@
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/results_schema.hpp"
+#include "tcbench/terminal/state_box_check.hpp"
 
 namespace tcbench {
 namespace fs = std::filesystem;
 namespace {
 
-// The non-timing columns of either file, base's first; with `absent_is_empty` a column of one file
-// only is compared (empty in the other), else it is a difference and not compared, unless only the new
-// file has it and `schema` (today's columns of the file) declares it: added after the base was written.
+// The non-timing columns of either file, base's first. A column only the new file has that `schema`
+// (today's columns of the file) declares was added after the base was written: named, not compared.
+// Another column of one file only is compared as empty in the other with `absent_is_empty` (a
+// certificate constant no strategy of that file has), else it is a difference and not compared.
 std::vector<std::string> compared_columns(const CsvTable& base, const CsvTable& candidate,
                                           bool absent_is_empty, const std::vector<std::string>& schema,
                                           TableComparison& out) {
@@ -26,10 +28,12 @@ std::vector<std::string> compared_columns(const CsvTable& base, const CsvTable& 
   const auto consider = [&](const CsvTable& from, const CsvTable& other, bool from_base) {
     for (const auto& name : from.header) {
       if (is_timing_column(name) || std::find(names.begin(), names.end(), name) != names.end()) continue;
-      if (other.column(name) || absent_is_empty) {
+      if (other.column(name)) {
         names.push_back(name);
       } else if (!from_base && std::find(schema.begin(), schema.end(), name) != schema.end()) {
         out.added_columns.push_back(name);
+      } else if (absent_is_empty) {
+        names.push_back(name);
       } else {
         out.differences.push_back(
             {"", name, from_base ? "(column)" : "", from_base ? "" : "(column)", from.source});
@@ -117,8 +121,13 @@ DirectoryComparison compare_directories(const std::string& base, const std::stri
   out.tables.push_back(compare_side_file(
       base, candidate, "horizons.csv", {"system", "terminal", "solver_profile", "x0_index", "goal", "method"},
       /*absent_is_empty=*/false, horizons_header(), settings));
+  // certificates.csv declares its fixed columns and the constants every certificate gets; the other
+  // constants are the strategies' own, and one that only some file has is compared as empty.
+  std::vector<std::string> certificate_schema = certificate_fixed_columns();
+  certificate_schema.insert(certificate_schema.end(), kCommonCertificateConstants.begin(),
+                            kCommonCertificateConstants.end());
   out.tables.push_back(compare_side_file(base, candidate, "certificates.csv", {"system", "terminal"},
-                                         /*absent_is_empty=*/true, {}, settings));
+                                         /*absent_is_empty=*/true, certificate_schema, settings));
   return out;
 }
 

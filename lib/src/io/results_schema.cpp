@@ -66,7 +66,8 @@ const std::vector<TableColumn<C>>& certificate_columns_before_constants() {
                  column("strategy", &C::strategy), column("horizon", &C::horizon),
                  column("horizon_source", &C::horizon_source), column("checks_passed", &C::checks_passed),
                  column("failed_checks", &C::failed_checks), column("bound", &C::bound),
-                 column("bound_set", &C::bound_set), column("auto_options", &C::auto_options));
+                 column("bound_set", &C::bound_set), column("auto_options", &C::auto_options),
+                 column("horizon_audit", &C::horizon_audit));
   return columns;
 }
 
@@ -210,6 +211,13 @@ std::string certificates_text(const std::vector<CertificateRecord>& records) {
     text += csv_line(fields);
   }
   return text;
+}
+
+std::vector<std::string> certificate_fixed_columns() {
+  std::vector<std::string> names;
+  detail::append_names(certificate_columns_before_constants(), names);
+  detail::append_names(certificate_columns_after_constants(), names);
+  return names;
 }
 
 std::vector<CertificateRecord> read_certificate_records(const CsvTable& table) {

@@ -34,15 +34,19 @@ OrderedJson certificate_number(double v) {
 }
 
 OrderedJson certificate_json(const Certificate& c) {
-  OrderedJson constants = OrderedJson::array(), checks = OrderedJson::array();
+  OrderedJson constants = OrderedJson::array();
   for (const auto& k : c.constants)
     constants.push_back({{"name", k.name}, {"value", certificate_number(k.value)}, {"how", k.how}});
-  for (const auto& s : c.checks) {
-    checks.push_back({{"name", s.name},
-                      {"passed", s.passed},
-                      {"worst_margin", certificate_number(s.worst_margin)},
-                      {"detail", s.detail}});
-  }
+  const auto checks_json = [](const std::vector<SelfCheck>& list) {
+    OrderedJson out = OrderedJson::array();
+    for (const auto& s : list) {
+      out.push_back({{"name", s.name},
+                     {"passed", s.passed},
+                     {"worst_margin", certificate_number(s.worst_margin)},
+                     {"detail", s.detail}});
+    }
+    return out;
+  };
   OrderedJson auto_options = OrderedJson::array();
   for (const auto& a : c.auto_options)
     auto_options.push_back({{"name", a.name}, {"value", certificate_number(a.value)}});
@@ -52,7 +56,8 @@ OrderedJson certificate_json(const Certificate& c) {
           {"bound_set", c.bound_set},
           {"auto_options", auto_options},
           {"constants", constants},
-          {"checks", checks}};
+          {"checks", checks_json(c.checks)},
+          {"audits", checks_json(c.audits)}};
 }
 
 // The path of the first number in `j` that is not finite, or nothing.
@@ -163,9 +168,13 @@ Certificate read_certificate(const CostFields& root, const std::string& strategy
   }
   for (const CostFields& k : c.objects("constants"))
     out.constants.push_back({k.text("name"), certificate_value(k, "value"), k.text("how")});
-  for (const CostFields& s : c.objects("checks"))
-    out.checks.push_back(
-        {s.text("name"), s.flag("passed"), certificate_value(s, "worst_margin"), s.text("detail")});
+  const auto read_checks = [&](const char* key, std::vector<SelfCheck>& list) {
+    for (const CostFields& s : c.objects(key))
+      list.push_back(
+          {s.text("name"), s.flag("passed"), certificate_value(s, "worst_margin"), s.text("detail")});
+  };
+  read_checks("checks", out.checks);
+  if (c.has("audits")) read_checks("audits", out.audits);
   return out;
 }
 

@@ -32,6 +32,7 @@ BoundLegend bound_legend(const ReportContext& c, const std::string& system,
   BoundLegend out;
   std::vector<std::string> keys;
   std::vector<std::vector<std::string>> members;
+  bool unbacked = false;
   for (const auto& g : groups) {
     const CertificateRecord* r = certificate_of(c, system, g.terminal);
     if (r == nullptr || !r->horizon || out.cell.contains(g.terminal)) continue;
@@ -44,11 +45,19 @@ BoundLegend bound_legend(const ReportContext& c, const std::string& system,
     }
     const auto k = static_cast<std::size_t>(it - keys.begin());
     members[k].push_back(markdown_code(g.terminal));
-    out.cell[g.terminal] = fmt::format("[{}]", k + 1);
+    // A horizon whose hypotheses tcbench's audit refuted keeps its number but says so where it is read.
+    const bool backed = r->horizon_audit != "failed";
+    unbacked = unbacked || !backed;
+    out.cell[g.terminal] = fmt::format("[{}]{}", k + 1, backed ? "" : " not backed");
   }
   if (keys.empty()) return out;
+  const std::string unbacked_text =
+      unbacked ? "`not backed`: tcbench's audit found that the certificate's gamma does not bound the value "
+                 "functions its bound needs (see Certificates). "
+               : "";
   if (keys.size() == 1) {
-    out.text = fmt::format("Bound: every theoretical N rests on [1] {}. ", markdown_escape(keys[0]));
+    out.text = fmt::format("Bound: every theoretical N rests on [1] {}. {}", markdown_escape(keys[0]),
+                           unbacked_text);
     return out;
   }
   std::vector<std::string> items;
@@ -59,8 +68,8 @@ BoundLegend bound_legend(const ReportContext& c, const std::string& system,
       "Bound: {}. Theoretical N and conservatism compare only within one bound: rows of different bounds "
       "rest "
       "on different theorems or on constants measured on different sets, and are not ranked against each "
-      "other. ",
-      fmt::join(items, "; "));
+      "other. {}",
+      fmt::join(items, "; "), unbacked_text);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "tcbench/io/csv.hpp"
 #include "tcbench/linalg.hpp"
 #include "tcbench/report/markdown.hpp"
+#include "tcbench/terminal/value_bound_check.hpp"
 
 namespace tcbench::detail {
 namespace {
@@ -42,7 +43,8 @@ std::vector<Quantity> fixed_quantities() {
       {"auto_options", [](const CertificateRecord& r) { return r.auto_options; }, true},
       {"checks_passed",
        [](const CertificateRecord& r) { return text_cell(r.checks_passed ? "true" : "false"); }},
-      {"failed_checks", [](const CertificateRecord& r) { return r.failed_checks; }, true}};
+      {"failed_checks", [](const CertificateRecord& r) { return r.failed_checks; }, true},
+      {"horizon_audit", [](const CertificateRecord& r) { return text_cell(r.horizon_audit); }}};
 }
 
 // The fixed rows, then every constant some shown certificate has (in the file's column order), the
@@ -89,13 +91,6 @@ std::string invalid_certificates_text(const std::vector<std::string>& terminals,
     std::vector<std::string> why;
     if (r.failed_checks.find("horizon_bound_applies") != std::string::npos)
       why.push_back("its horizon bound does not apply (see its horizon_source)");
-    if (r.failed_checks.find("gamma_bounds_value_functions") != std::string::npos)
-      why.push_back(
-          "its gamma does not bound the value functions V_N' / l(x, 0) on B_eps that its horizon formula "
-          "needs "
-          "(largest ratio " +
-          format_cell(r.constant("value_ratio_max"), NumberKind::kValue) +
-          "), so its theoretical N is not backed");
     if (r.failed_checks.find("vf_nonnegative_on_x") != std::string::npos) {
       const auto vf_min = r.constant("x_box_vf_min");
       const auto below = r.constant("x_box_below_stage_fraction");
@@ -113,14 +108,32 @@ std::string invalid_certificates_text(const std::vector<std::string>& terminals,
     std::stringstream list(r.failed_checks);
     for (std::string name; std::getline(list, name, ';');) {
       while (!name.empty() && name.front() == ' ') name.erase(0, 1);
-      if (name != "horizon_bound_applies" && name != "vf_nonnegative_on_x" &&
-          name != "gamma_bounds_value_functions" && !name.empty())
+      if (name != "horizon_bound_applies" && name != "vf_nonnegative_on_x" && !name.empty())
         others += (others.empty() ? "" : ", ") + markdown_code(name);
     }
     if (!others.empty()) why.push_back("its own checks " + others + " failed");
     if (why.empty() && named == 0) why.push_back("a self-check failed");
     out += fmt::format("* The certificate of {} does not hold: {}.\n", markdown_code(terminals[k]),
                        fmt::format("{}", fmt::join(why, "; ")));
+  }
+  return out.empty() ? out : out + "\n";
+}
+
+// In words, per theoretical horizon that tcbench's audit does not back (docs/theory.md §8.3); the
+// trained cost itself may pass all its checks.
+std::string unbacked_horizons_text(const std::vector<std::string>& terminals,
+                                   const std::vector<const CertificateRecord*>& shown) {
+  std::string out;
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    const CertificateRecord& r = *shown[k];
+    if (r.horizon_audit != "failed") continue;
+    out += fmt::format(
+        "* The theoretical N = {} of {} is not backed: its gamma ({}) does not bound the value functions "
+        "V_N' / l(x, 0) on B_eps that its horizon formula needs (largest ratio {} at N' = {}).\n",
+        format_cell(as_optional(r.horizon), NumberKind::kInteger), markdown_code(terminals[k]),
+        format_cell(r.constant("gamma"), NumberKind::kValue),
+        format_cell(r.constant(kValueRatioMax), NumberKind::kValue),
+        format_cell(r.constant(kValueRatioHorizon), NumberKind::kInteger));
   }
   return out.empty() ? out : out + "\n";
 }
@@ -166,9 +179,11 @@ std::string certificates_section(const ReportContext& c, const std::string& syst
   }
   out += table.render() + "\nConstants with " + std::to_string(kValueDigits) +
          " significant digits; the `_s` rows are offline times in seconds. `checks_passed` is false when a "
-         "self-check failed or the theoretical horizon bound does not apply (docs/theory.md §8.3).\n\n";
+         "self-check failed or the theoretical horizon bound does not apply; `horizon_audit` is tcbench's "
+         "test of what the horizon formula assumes (gamma bounds the value functions), \"failed\" when the "
+         "theoretical N is not backed (docs/theory.md §8.3).\n\n";
   if (!notes.empty()) out += "Notes:\n\n" + notes + "\n";
-  return out + invalid_certificates_text(terminals, shown);
+  return out + invalid_certificates_text(terminals, shown) + unbacked_horizons_text(terminals, shown);
 }
 
 namespace {

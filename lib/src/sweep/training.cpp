@@ -49,6 +49,7 @@ CertificateRecord certificate_record(const Training& t) {
   r.bound_set = c.bound_set;
   r.auto_options = c.auto_options_text();
   r.checks_passed = c.checks_passed();
+  r.horizon_audit = c.horizon_audit();
   for (const auto& name : c.failed_checks()) r.failed_checks += (r.failed_checks.empty() ? "" : "; ") + name;
   for (const auto& k : c.constants) r.constants.emplace_back(k.name, k.value);
   r.offline_time_s = t.trained->offline_time_s;

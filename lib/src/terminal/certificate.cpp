@@ -36,6 +36,16 @@ std::vector<std::string> Certificate::failed_checks() const {
   return names;
 }
 
+std::string Certificate::horizon_audit() const {
+  if (!horizon) return {};
+  if (!std::all_of(audits.begin(), audits.end(), [](const SelfCheck& a) { return a.passed; }))
+    return "failed";
+  const bool none_applied = std::all_of(audits.begin(), audits.end(), [](const SelfCheck& a) {
+    return a.detail.starts_with(kNotCheckedPrefix);
+  });
+  return none_applied ? kNotCheckedPrefix : "passed";
+}
+
 void Certificate::set_auto(const std::string& name, double value) {
   for (auto& a : auto_options) {
     if (a.name == name) {

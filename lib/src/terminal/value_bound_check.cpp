@@ -86,10 +86,12 @@ std::string point_text(const Matrix& points, Eigen::Index j) {
 
 // Why the check does not apply, or nothing.
 std::optional<std::string> not_applicable(const Certificate& cert) {
-  if (!cert.horizon) return "not checked: the certificate gives no theoretical horizon";
+  if (!cert.horizon)
+    return fmt::format("{}: the certificate gives no theoretical horizon", kNotCheckedPrefix);
   if (!cert.get("gamma") || !cert.get("epsilon"))
-    return "not checked: the certificate has no constants gamma and epsilon (its bound takes no single gamma "
-           "on B_eps)";
+    return fmt::format(
+        "{}: the certificate has no constants gamma and epsilon (its bound takes no single gamma on B_eps)",
+        kNotCheckedPrefix);
   return std::nullopt;
 }
 
@@ -98,12 +100,12 @@ std::optional<std::string> not_applicable(const Certificate& cert) {
 void add_value_bound_check(const Problem& problem, const TerminalCost& vf, Certificate& cert) {
   const char* name = "gamma_bounds_value_functions";
   if (const auto why = not_applicable(cert)) {
-    cert.checks.push_back({name, true, 0.0, *why});
+    cert.audits.push_back({name, true, 0.0, *why});
     return;
   }
   const double gamma = *cert.get("gamma"), eps = *cert.get("epsilon");
   if (!(eps > 0.0) || !std::isfinite(eps) || Eigen::LLT<Matrix>(problem.cost.Q()).info() != Eigen::Success) {
-    cert.checks.push_back(
+    cert.audits.push_back(
         {name, false, -std::numeric_limits<double>::infinity(),
          fmt::format("B_eps = {{x'Qx <= {}}} is not a bounded ball with points to check", eps)});
     return;
@@ -123,19 +125,19 @@ void add_value_bound_check(const Problem& problem, const TerminalCost& vf, Certi
   }
   const std::string horizons = fmt::format("0, {}", fmt::join(kValueCheckHorizons, ", "));
   if (worst == nullptr) {
-    cert.checks.push_back(
+    cert.audits.push_back(
         {name, false, -std::numeric_limits<double>::infinity(),
          fmt::format("no usable value at {} points of B_eps and N' = {}", points.cols(), horizons)});
     return;
   }
   cert.set(
-      "value_ratio_max", worst->max_ratio,
+      kValueRatioMax, worst->max_ratio,
       fmt::format("max of V_N'(x) / l(x, 0) over {} random points of B_eps and N' = {} (OCP solves with V_f; "
                   "docs/theory.md §8.3)",
                   points.cols(), horizons));
-  cert.set("value_ratio_horizon", worst->horizon, "the N' at which value_ratio_max was found");
+  cert.set(kValueRatioHorizon, worst->horizon, "the N' at which value_ratio_max was found");
   const bool bounded = worst->max_ratio <= gamma * (1.0 + kAllowance);
-  cert.checks.push_back(
+  cert.audits.push_back(
       {name, bounded && failures == 0, (gamma - worst->max_ratio) / gamma,
        fmt::format(
            "V_N'(x) <= gamma l(x, 0) (gamma = {:.6g}, allowance {:g} relative) at {} random points of "

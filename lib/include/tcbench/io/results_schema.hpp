@@ -182,6 +182,9 @@ struct CertificateRecord {
   std::string bound;          ///< the theorem and reading the horizon rests on (Certificate::bound)
   std::string bound_set;      ///< the set its constants were measured on (Certificate::bound_set)
   std::string auto_options;   ///< Certificate::auto_options_text(): "omega = 0.171356; vbar = 50"
+  /// Certificate::horizon_audit(): "passed", "failed" (the theoretical horizon is not backed), "not
+  /// checked", or empty without a horizon.
+  std::string horizon_audit;
   /// name -> value, in the certificate's order.
   std::vector<std::pair<std::string, double>> constants;
   std::string error;  ///< why training failed (then there are no constants)
@@ -197,5 +200,7 @@ struct CertificateRecord {
 std::string certificates_text(const std::vector<CertificateRecord>& records);
 /// Requires the columns system and terminal; every column that is not a fixed one is a constant.
 std::vector<CertificateRecord> read_certificate_records(const CsvTable& table);
+/// The fixed columns of certificates.csv (those of certificates_text besides the constants).
+std::vector<std::string> certificate_fixed_columns();
 
 }  // namespace tcbench

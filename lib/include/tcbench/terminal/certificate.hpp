@@ -23,6 +23,10 @@
 ///    certificate table: every option that took its problem-derived default, with the value used.
 ///  * checks: certificates.csv `checks_passed` (all passed) and the report's certificate table; each
 ///    check's name, margin and detail are kept with the certificate (`tcbench train`, terminal files).
+///  * audits: certificates.csv `horizon_audit` (horizon_audit()) and the report's "not backed" notes:
+///    tcbench's own tests of what the horizon formula assumes but cannot see (today one, that gamma
+///    bounds the value functions, docs/theory.md §8.3). They judge the theoretical horizon, not the
+///    trained cost, so they stay out of checks_passed; kept like the checks.
 ///  * strategy: the strategy's registered name.
 
 #include <optional>
@@ -58,6 +62,9 @@ inline constexpr const char* kSeedTheorem5ReadingB = "seed Thm 5, reading B";
 inline constexpr const char* kKohlerAllgowerTail = "Kohler-Allgower N_KA(M) (reconstructed)";
 inline constexpr const char* kGruneAlphaN = "Grune sharp alpha_N";
 
+/// How the detail of a check or audit that did not apply begins.
+inline constexpr const char* kNotCheckedPrefix = "not checked";
+
 struct Certificate {
   std::string strategy;
   std::vector<CertificateConstant> constants;
@@ -72,6 +79,9 @@ struct Certificate {
   std::string bound_set;
   std::vector<AutoOption> auto_options;
   std::vector<SelfCheck> checks;
+  /// Audits of the horizon bound's hypotheses (add_common_checks). One that does not apply passes
+  /// with a detail that starts with kNotCheckedPrefix.
+  std::vector<SelfCheck> audits;
 
   void set(const std::string& name, double value, std::string how = {});
   [[nodiscard]] std::optional<double> get(const std::string& name) const;
@@ -79,6 +89,9 @@ struct Certificate {
   [[nodiscard]] bool checks_passed() const;
   /// The names of the failed checks, in order.
   [[nodiscard]] std::vector<std::string> failed_checks() const;
+  /// The verdict on the theoretical horizon: empty without one; "failed" when an audit failed (the
+  /// horizon is not backed); "not checked" when no audit applied; else "passed".
+  [[nodiscard]] std::string horizon_audit() const;
   /// Records that option `name` took its automatic default `value` (replacing an earlier record).
   void set_auto(const std::string& name, double value);
   /// "omega = 0.171356; tail = 14" (shortest round-trip numbers), empty when no option was auto.
