@@ -24,6 +24,8 @@
 #include <tcbench/terminal/option_table.hpp>
 #include <tcbench/terminal/sampling.hpp>
 #include <tcbench/terminal/tabled_strategy.hpp>
+#include <utility>
+#include <vector>
 
 #include "extensions.hpp"
 
@@ -62,6 +64,7 @@ struct ScaledLqrOptionFields {
   double alpha;
   std::optional<double> omega;  // nullopt: auto, tcbench's rule for Omega (docs/theory.md §8.2)
   int samples;
+  int refine;
   std::uint64_t seed;
 };
 
@@ -87,22 +90,59 @@ const tcbench::OptionTable<ScaledLqrOptionFields>& option_table_of(
                                &O::omega, tcbench::positive()),
        tcbench::integer_option<O>("samples", "500", "uniform check points of the box (plus its vertices)",
                                   &O::samples, tcbench::at_least(1)),
+       tcbench::integer_option<O>("refine", "8", "worst check points refined by a local search", &O::refine,
+                                  tcbench::at_least(0)),
        tcbench::seed_option<O>("seed", "1", "seed of the check points", &O::seed)});
   return table;
 }
 
 namespace {
 
-// max over the points of the decrease defect [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0).
+// The decrease defect [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0) at x; +infinity where it is not
+// finite, so that a model or cost that breaks down counts against the certificate. (Never hand a NaN
+// to std::max: std::max(worst, NaN) returns worst, and the breakdown would pass unnoticed.)
+double defect_at(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
+                 const ScaledQuadraticCost& V, const tcbench::Vector& x) {
+  const double l0 = problem.cost.state_part(x);
+  if (!(l0 > 0.0)) return -std::numeric_limits<double>::infinity();  // the origin: nothing to decrease
+  const tcbench::Vector u = lqr.K * x;
+  const double d = (V.value(problem.system->f(x, u)) - V.value(x) + problem.cost.value(x, u)) / l0;
+  return std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
+}
+
+// The largest defect on Omega. Samples find where it is large, not how large it gets, and a decrease
+// that holds on every sample can fail between them: from each of the `refine` worst samples a compass
+// search (steps halved down to 1e-6 of Omega's width, never leaving Omega) climbs to a local maximum.
 double max_defect(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
-                  const ScaledQuadraticCost& V, const Matrix& points) {
-  double worst = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index j = 0; j < points.cols(); ++j) {
-    const tcbench::Vector x = points.col(j), u = lqr.K * x;
-    const double l0 = problem.cost.state_part(x);
-    if (!(l0 > 0.0)) continue;
-    const double defect = (V.value(problem.system->f(x, u)) - V.value(x) + problem.cost.value(x, u)) / l0;
-    worst = std::max(worst, std::isfinite(defect) ? defect : std::numeric_limits<double>::infinity());
+                  const ScaledQuadraticCost& V, const Matrix& points, const tcbench::Box& omega, int refine) {
+  std::vector<std::pair<double, Eigen::Index>> ranked;
+  for (Eigen::Index j = 0; j < points.cols(); ++j)
+    ranked.emplace_back(defect_at(problem, lqr, V, points.col(j)), j);
+  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  double worst = ranked.front().first;
+  const double width = (omega.upper - omega.lower).maxCoeff();
+  for (int r = 0; r < std::min(refine, static_cast<int>(ranked.size())); ++r) {
+    tcbench::Vector x = points.col(ranked[r].second);
+    double best = ranked[r].first;
+    if (!std::isfinite(best)) continue;  // already +infinity: nothing to climb
+    for (double step = 0.25 * width; step > 1e-6 * width; step *= 0.5) {
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (Eigen::Index i = 0; i < x.size(); ++i) {
+          for (const double sign : {1.0, -1.0}) {
+            tcbench::Vector y = x;
+            y(i) = std::clamp(y(i) + sign * step, omega.lower(i), omega.upper(i));
+            const double d = defect_at(problem, lqr, V, y);
+            if (d > best) {
+              best = d;
+              x = y;
+              moved = true;
+            }
+          }
+        }
+      }
+    }
+    worst = std::max(worst, best);
   }
   return worst;
 }
@@ -120,7 +160,7 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   tcbench::SeededGenerator generator(o.seed);
   Matrix points(n, o.samples + (1 << n));
   points << tcbench::uniform_points(generator, omega, o.samples), tcbench::box_vertices(omega);
-  const double defect = max_defect(problem, lqr, V, points);
+  const double defect = max_defect(problem, lqr, V, points, omega, o.refine);
   const double gamma =
       o.alpha * Eigen::GeneralizedSelfAdjointEigenSolver<Matrix>(lqr.P, Q).eigenvalues().maxCoeff();
   const double epsilon = w.omega * w.omega / Q.inverse().diagonal().maxCoeff();
@@ -131,14 +171,20 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   c.set("alpha", o.alpha, "option alpha");
   c.set(
       "c_sampled", defect,
-      fmt::format("max over {} uniform points and the vertices of [-{}, {}]^nx of [V_f(f(x, Kx)) - V_f(x) + "
-                  "l(x, Kx)] / l(x, 0)",
-                  o.samples, w.omega, w.omega));
+      fmt::format("max over [-{}, {}]^nx of [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0): {} uniform points "
+                  "and the vertices, the {} worst refined by compass search",
+                  w.omega, w.omega, o.samples, o.refine));
   c.set("gamma", gamma, "alpha lambda_max(Q^-1/2 P Q^-1/2) = sup_x V_f(x) / l(x, 0)");
   c.set("epsilon", epsilon, "largest eps with {x'Qx <= eps} inside the check box");
   c.set("vbar", vbar, "max over the state box of l(x, 0)");
-  c.checks.push_back({"decrease_on_samples", defect <= 1e-12, -defect,
-                      "V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) on every check point; margin = -c_sampled"});
+  c.checks.push_back(
+      {"decrease_on_omega", defect <= 1e-12, -defect,
+       "V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) on Omega (sampled and refined); margin = -c_sampled"});
+  // Positivity on X: V_f = alpha x'Px is positive away from 0 exactly when P is positive definite (an
+  // eigenvalue, not samples, decides it for a quadratic; a general V_f needs samples of X).
+  const double lambda_min = Eigen::SelfAdjointEigenSolver<Matrix>(lqr.P).eigenvalues().minCoeff();
+  c.checks.push_back(
+      {"positive_on_x", lambda_min > 0.0, lambda_min, "lambda_min(P) > 0: V_f(x) > 0 for x != 0"});
   // What the horizon rests on (docs/theory.md §8.1): the seed's Theorem 5 with constants on that box.
   c.bound = tcbench::kSeedTheorem5ReadingB;
   c.bound_set = tcbench::box_set_text(w.omega, n);
