@@ -35,3 +35,65 @@ cmake -S "$src" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; fail "building the project failed"; }
 vdp=$work/build/vdp-tcbench
 partial=$work/build/vdp-tcbench-partial
+
+echo "== list: defaults of this plant, not orbital's"
+"$vdp" list > "$work/list"
+has "$work/list" '^  van-der-pol '
+has "$work/list" 'lyapunov-quadratic'
+has "$work/list" 'auto ('
+lacks "$work/list" '0\.12'
+
+echo "== the suite at 150 and at 300 steps"
+sed 's/^steps = 150$/steps = 300/' "$src/suite.toml" > "$work/suite300.toml"
+"$vdp" run "$src/suite.toml" --out "$work/s150" --quiet
+"$vdp" run "$work/suite300.toml" --out "$work/s300" --quiet
+# Horizons say what they rest on; no certificate measured on orbital's Omega.
+has "$work/s150/certificates.csv" 'bound_set'
+lacks "$work/s150/certificates.csv" '0\.12, 0\.12'
+# A minimal horizon that changes with the steps is flagged at the shorter length.
+python3 - "$work/s150/horizons.csv" "$work/s300/horizons.csv" <<'PY' || fail "a minimal horizon changed with steps without steps_limited"
+import csv, sys
+def rows(p):
+    return {(r["system"], r["terminal"], r["x0_index"]): r for r in csv.DictReader(open(p))}
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+bad = [k for k in a if k in b and a[k]["empirical_horizon"] != b[k]["empirical_horizon"]
+       and a[k].get("steps_limited") != "true"]
+for k in bad: print("changed without a flag:", k, a[k]["empirical_horizon"], "->", b[k]["empirical_horizon"])
+sys.exit(1 if bad else 0)
+PY
+lacks "$work/s150/report.md" '†'
+
+echo "== shards and merge"
+for k in 1 2; do "$vdp" run "$src/suite.toml" --shard "$k/2" --out "$work/shard-$k" --quiet; done
+"$vdp" merge "$work/shard-1" "$work/shard-2" --out "$work/merged" --quiet
+"$vdp" compare "$work/s150" "$work/merged" > "$work/compare.txt" || { cat "$work/compare.txt"; fail "merged shards differ"; }
+
+echo "== provenance"
+has "$work/s150/environment.json" '"program": "vdp-tcbench"'
+has "$work/s150/environment.json" '"executable_build_id"'
+expect_status 2 env VDP_TCBENCH_VERSION=2.0.0 "$vdp" run "$src/suite.toml" --out "$work/s150" --resume --quiet
+has "$work/err" 'vdp-tcbench 1.0.0'
+
+echo "== a main that forgets its workers"
+expect_status 2 "$partial" run "$src/suite.toml" --out "$work/partial" --quiet
+has "$work/err" 'TCBENCH_MAIN(setup)'
+[[ ! -e "$work/partial/results.csv" ]] || fail "the refused sweep wrote results"
+
+echo "== a model bug is named"
+expect_status 2 "$vdp" run "$src/broken.toml" --out "$work/broken" --quiet
+has "$work/err" 'broken.toml:9'
+has "$work/err" 'in x1 at x = \[2, 0\]'
+expect_status 0 "$vdp" simulate --system van-der-pol-broken --terminal none --horizon 5 --x0 1.5,2 --steps 20
+has "$work/out" 'non-finite model: f(x, u) is nan in x1'
+
+echo "== the command line is this program's"
+expect_status 2 "$vdp" simulate --system van-der-poll --terminal none --horizon 5 --x0 1,0
+has "$work/err" "^vdp-tcbench: unknown system 'van-der-poll' (did you mean 'van-der-pol'?)"
+expect_status 2 "$vdp" simulate --system van-der-pol --terminal none --horizon 5 --x0 1
+has "$work/err" '1 entry'
+expect_status 2 "$vdp" simulate --system van-der-pol --terminal none --horizon 5 --x0 4,0
+has "$work/err" 'x1 = 4 must lie in \[-3, 3\]'
+"$vdp" train --system van-der-pol --terminal lyapunov-quadratic --save "$work/cost.json" > /dev/null
+expect_status 0 "$vdp" simulate --terminal-file "$work/cost.json" --horizon 5 --x0 1,0
+
+echo "out-of-tree OK: a Van der Pol plant and lyapunov-quadratic, built against the installed package"
