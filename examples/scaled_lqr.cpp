@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -98,16 +99,29 @@ const tcbench::OptionTable<ScaledLqrOptionFields>& option_table_of(
 
 namespace {
 
-// The decrease defect [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0) at x; +infinity where it is not
-// finite, so that a model or cost that breaks down counts against the certificate. (Never hand a NaN
-// to std::max: std::max(worst, NaN) returns worst, and the breakdown would pass unnoticed.)
-double defect_at(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The decrease defect [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0) at x, with the round-off of its
+// evaluation (64 eps_mach (|V_f(f(x, Kx))| + |V_f(x)| + l(x, Kx)) / l(x, 0), as tcbench's lqr allows).
+struct Defect {
+  double ratio = -kInf;  // -infinity at the origin, where there is nothing to decrease
+  double roundoff = 0.0;
+};
+
+// +infinity where the defect is not finite, so that a model or cost that breaks down counts against
+// the certificate. (Never hand a NaN to std::max: std::max(worst, NaN) returns worst, and the
+// breakdown would pass unnoticed.)
+Defect defect_at(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
                  const ScaledQuadraticCost& V, const tcbench::Vector& x) {
+  Defect d;
   const double l0 = problem.cost.state_part(x);
-  if (!(l0 > 0.0)) return -std::numeric_limits<double>::infinity();  // the origin: nothing to decrease
+  if (!(l0 > 0.0)) return d;
   const tcbench::Vector u = lqr.K * x;
-  const double d = (V.value(problem.system->f(x, u)) - V.value(x) + problem.cost.value(x, u)) / l0;
-  return std::isfinite(d) ? d : std::numeric_limits<double>::infinity();
+  const double vn = V.value(problem.system->f(x, u)), v = V.value(x), l = problem.cost.value(x, u);
+  d.ratio = (vn - v + l) / l0;
+  d.roundoff = 64.0 * std::numeric_limits<double>::epsilon() * (std::abs(vn) + std::abs(v) + l) / l0;
+  if (!std::isfinite(d.ratio)) d.ratio = kInf;
+  return d;
 }
 
 // The largest defect on Omega. Samples find where it is large, not how large it gets, and a decrease
@@ -117,14 +131,14 @@ double max_defect(const tcbench::Problem& problem, const tcbench::LqrSolution& l
                   const ScaledQuadraticCost& V, const Matrix& points, const tcbench::Box& omega, int refine) {
   std::vector<std::pair<double, Eigen::Index>> ranked;
   for (Eigen::Index j = 0; j < points.cols(); ++j)
-    ranked.emplace_back(defect_at(problem, lqr, V, points.col(j)), j);
+    ranked.emplace_back(defect_at(problem, lqr, V, points.col(j)).ratio, j);
   std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   double worst = ranked.front().first;
   const double width = (omega.upper - omega.lower).maxCoeff();
   for (int r = 0; r < std::min(refine, static_cast<int>(ranked.size())); ++r) {
     tcbench::Vector x = points.col(ranked[r].second);
     double best = ranked[r].first;
-    if (!std::isfinite(best)) continue;  // already +infinity: nothing to climb
+    if (!std::isfinite(best)) continue;  // +infinity: nothing to climb; -infinity: the origin
     for (double step = 0.25 * width; step > 1e-6 * width; step *= 0.5) {
       for (bool moved = true; moved;) {
         moved = false;
@@ -132,7 +146,7 @@ double max_defect(const tcbench::Problem& problem, const tcbench::LqrSolution& l
           for (const double sign : {1.0, -1.0}) {
             tcbench::Vector y = x;
             y(i) = std::clamp(y(i) + sign * step, omega.lower(i), omega.upper(i));
-            const double d = defect_at(problem, lqr, V, y);
+            const double d = defect_at(problem, lqr, V, y).ratio;
             if (d > best) {
               best = d;
               x = y;
@@ -147,8 +161,33 @@ double max_defect(const tcbench::Problem& problem, const tcbench::LqrSolution& l
   return worst;
 }
 
+// The self-check of the estimate: the defect stays below c_used (up to round-off) on `count`
+// independent uniform points of Omega, drawn from a seed stream other than the samples', so that the
+// points the estimate was made on do not grade it. Its margin is min (c_used - defect).
+tcbench::SelfCheck decrease_check(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr,
+                                  const ScaledQuadraticCost& V, const tcbench::Box& omega, double c_used,
+                                  int count, std::uint64_t seed) {
+  tcbench::SeededGenerator generator(seed + 0x9E3779B97F4A7C15ULL);
+  const Matrix points = tcbench::uniform_points(generator, omega, count);
+  if (!std::isfinite(c_used)) return {"decrease_on_omega", false, -kInf, "c_used is not finite"};
+  bool passed = true;
+  double margin = kInf;
+  int evaluated = 0;
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    const Defect d = defect_at(problem, lqr, V, points.col(j));
+    if (d.ratio == -kInf) continue;  // the origin
+    ++evaluated;
+    margin = std::min(margin, c_used - d.ratio);  // -infinity where the defect is not finite
+    passed = passed && d.ratio <= c_used + d.roundoff;
+  }
+  return {"decrease_on_omega", passed, margin,
+          fmt::format("[V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0) <= c_used (+ round-off) on {} "
+                      "independent uniform points of Omega; margin = min (c_used - defect)",
+                      evaluated)};
+}
+
 // The certificate: the constants of the seed's Theorem 5 (as "lqr" has them) for alpha x'Px, and the
-// self-check that the cost decreases along the LQR law on the check points.
+// self-checks that back them.
 void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, const ScaledQuadraticCost& V,
              const ScaledLqrStrategy::Options& o, tcbench::Certificate& c) {
   const int n = problem.nx();
@@ -160,8 +199,11 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   tcbench::SeededGenerator generator(o.seed);
   Matrix points(n, o.samples + (1 << n));
   points << tcbench::uniform_points(generator, omega, o.samples), tcbench::box_vertices(omega);
-  const double defect = max_defect(problem, lqr, V, points, omega, o.refine);
-  const double gamma =
+  const double c_sampled = max_defect(problem, lqr, V, points, omega, o.refine);
+  // The seed's Theorem 5 asks for c < 1 in V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) + c l(x, 0); a negative
+  // defect is a margin the theorem has no use for, so c = max(c_sampled, 0).
+  const double c_used = std::max(c_sampled, 0.0);
+  const double vf_ratio =
       o.alpha * Eigen::GeneralizedSelfAdjointEigenSolver<Matrix>(lqr.P, Q).eigenvalues().maxCoeff();
   const double epsilon = w.omega * w.omega / Q.inverse().diagonal().maxCoeff();
   double vbar = 0.0;
@@ -169,17 +211,16 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   for (Eigen::Index j = 0; j < corners.cols(); ++j)
     vbar = std::max(vbar, problem.cost.state_part(corners.col(j)));
   c.set("alpha", o.alpha, "option alpha");
-  c.set(
-      "c_sampled", defect,
-      fmt::format("max over [-{}, {}]^nx of [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0): {} uniform points "
-                  "and the vertices, the {} worst refined by compass search",
-                  w.omega, w.omega, o.samples, o.refine));
-  c.set("gamma", gamma, "alpha lambda_max(Q^-1/2 P Q^-1/2) = sup_x V_f(x) / l(x, 0)");
-  c.set("epsilon", epsilon, "largest eps with {x'Qx <= eps} inside the check box");
+  c.set("omega", w.omega, "Omega = [-omega, omega]^nx");
+  c.set("c_sampled", c_sampled,
+        fmt::format("max over Omega of [V_f(f(x, Kx)) - V_f(x) + l(x, Kx)] / l(x, 0): {} uniform points and "
+                    "the vertices, the {} worst refined by compass search",
+                    o.samples, o.refine));
+  c.set("c_used", c_used, "max(c_sampled, 0), the c of the seed's Theorem 5");
+  c.set("vf_ratio", vf_ratio, "alpha lambda_max(Q^-1/2 P Q^-1/2) = sup_x V_f(x) / l(x, 0)");
+  c.set("epsilon", epsilon, "largest eps with {x'Qx <= eps} inside Omega");
   c.set("vbar", vbar, "max over the state box of l(x, 0)");
-  c.checks.push_back(
-      {"decrease_on_omega", defect <= 1e-12, -defect,
-       "V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) on Omega (sampled and refined); margin = -c_sampled"});
+  c.checks.push_back(decrease_check(problem, lqr, V, omega, c_used, o.samples, o.seed));
   // Positivity on X: V_f = alpha x'Px is positive away from 0 exactly when P is positive definite (an
   // eigenvalue, not samples, decides it for a quadratic; a general V_f needs samples of X).
   const double lambda_min = Eigen::SelfAdjointEigenSolver<Matrix>(lqr.P).eigenvalues().minCoeff();
@@ -188,14 +229,22 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   // What the horizon rests on (docs/theory.md §8.1): the seed's Theorem 5 with constants on that box.
   c.bound = tcbench::kSeedTheorem5ReadingB;
   c.bound_set = tcbench::box_set_text(w.omega, n);
-  const double c_used = std::max(defect, 0.0);
-  if (!(c_used < 1.0)) {
-    c.horizon_source = fmt::format("not computed: c_sampled = {:.3g} >= 1", defect);
+  if (!std::isfinite(c_sampled)) {
+    c.horizon_source = "not computed: the decrease defect is not finite somewhere on Omega";
     return;
   }
+  if (!(c_used < 1.0)) {
+    c.horizon_source = fmt::format("not computed: c_sampled = {:.3g} >= 1", c_sampled);
+    return;
+  }
+  // The theorem reads gamma with V_N'(x) <= gamma l(x, 0) for every horizon N', not only V_0 = V_f.
+  // The candidate inputs u = Kx give it while their rollout stays in Omega and U: summing the decrease
+  // V_f(x+) - V_f(x) <= -l(x, Kx) + c l(x, 0) along it bounds every V_N'(x) by V_f(x) / (1 - c).
+  const double gamma = vf_ratio / (1.0 - c_used);
+  c.set("gamma", gamma, "vf_ratio / (1 - c_used): V_N'(x) <= gamma l(x, 0) for every N'");
   try {
     c.horizon = tcbench::horizon::seed_horizon(gamma, epsilon, vbar, c_used, tcbench::horizon::Reading::kB);
-    c.horizon_source = "seed's Theorem 5, reading B, with c = max(c_sampled, 0) (as strategy lqr)";
+    c.horizon_source = "seed's Theorem 5, reading B, with c = c_used and gamma = vf_ratio / (1 - c_used)";
   } catch (const tcbench::Error& e) {
     c.horizon_source = fmt::format("not computed: {}", e.what());
   }
