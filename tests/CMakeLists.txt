@@ -33,3 +33,7 @@ endforeach()
 add_test(NAME scripts.early_exit_pipelines
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/early_exit_pipelines.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.early_exit_pipelines PROPERTIES LABELS unit)
+# docs/extending.md shows the code of examples/ in full; the copies must stay the files CI builds.
+add_test(NAME scripts.extending_code
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/extending_code_matches.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.extending_code PROPERTIES LABELS unit)
