@@ -2,9 +2,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <string>
 #include <tcbench/program.hpp>
 #include <tcbench/systems/autodiff_system.hpp>
 #include <tcbench/systems/catalog.hpp>
+#include <vector>
 
 #include "additions.hpp"
 
@@ -36,8 +38,9 @@ tcbench::Problem make(const std::string& name, const tcbench::ResolvedParameters
                            tcbench::ZeroOrderHoldRk4(p.at("dt"), static_cast<int>(p.at("substeps")))};
   const tcbench::Box state_box = tcbench::Box::uniform(2, -p.at("x_max"), p.at("x_max"));
   const tcbench::Box input_box = tcbench::Box::uniform(1, -p.at("u_max"), p.at("u_max"));
-  return {tcbench::make_autodiff_system<2, 1>(name, dynamics, state_box, input_box, tcbench::parameter_list(p)),
-          tcbench::StageCost(tcbench::Matrix::Identity(2, 2), p.at("r") * tcbench::Matrix::Identity(1, 1))};
+  return {
+      tcbench::make_autodiff_system<2, 1>(name, dynamics, state_box, input_box, tcbench::parameter_list(p)),
+      tcbench::StageCost(tcbench::Matrix::Identity(2, 2), p.at("r") * tcbench::Matrix::Identity(1, 1))};
 }
 
 std::vector<tcbench::ParameterInfo> parameters() {
@@ -53,13 +56,14 @@ std::vector<tcbench::ParameterInfo> parameters() {
 }  // namespace
 
 void register_van_der_pol() {
-  tcbench::register_system({"van-der-pol", "forced Van der Pol oscillator (held-out project)", parameters(), "1.0"},
-                           [](const tcbench::ResolvedParameters& p) {
-                             return make("van-der-pol", p, std::numeric_limits<double>::infinity());
-                           });
-  tcbench::register_system({"van-der-pol-broken", "Van der Pol with f NaN for x1 > 1.9 (a model bug)",
-                            parameters(), "1.0"},
-                           [](const tcbench::ResolvedParameters& p) { return make("van-der-pol-broken", p, 1.9); });
+  tcbench::register_system(
+      {"van-der-pol", "forced Van der Pol oscillator (held-out project)", parameters(), "1.0"},
+      [](const tcbench::ResolvedParameters& p) {
+        return make("van-der-pol", p, std::numeric_limits<double>::infinity());
+      });
+  tcbench::register_system(
+      {"van-der-pol-broken", "Van der Pol with f NaN for x1 > 1.9 (a model bug)", parameters(), "1.0"},
+      [](const tcbench::ResolvedParameters& p) { return make("van-der-pol-broken", p, 1.9); });
 }
 
 void setup() {
