@@ -3,7 +3,8 @@
 # (default build/release) into a temporary prefix, build examples/ against it with nothing but
 # find_package(tcbench), run the example's suite and check that its report, certificates and horizons
 # list the user's system "pendulum" and strategy "scaled-lqr" beside the built-ins, and that the
-# installed stock tcbench lists neither. Part of the README's test command, so CI runs it.
+# installed stock tcbench lists neither; then tools/check-out-of-tree.sh builds and checks the held-out
+# project tests/out_of_tree against the same prefix. Part of the README's test command, so CI runs it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -29,7 +30,9 @@ done
   || fail "a private header was installed"
 
 echo "== build examples/ against the installed package only"
-cmake -S examples -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" > "$work/configure.log" \
+# Warnings are errors, as in tcbench's own build: this is the code docs/extending.md shows a user.
+cmake -S examples -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" \
+  "-DCMAKE_CXX_FLAGS=-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror" > "$work/configure.log" \
   || { cat "$work/configure.log"; fail "configuring examples/ failed"; }
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; fail "building examples/ failed"; }
 
@@ -42,6 +45,10 @@ report=$work/out/report.md
 grep -q '^## System `pendulum`' "$report" || fail "report.md has no section for system pendulum"
 grep -q 'scaled-lqr' "$report" || fail "report.md does not list strategy scaled-lqr"
 grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/certificates.csv" || fail "certificates.csv has no pendulum/scaled-lqr row"
+# Its certificate is the honest one docs/extending.md shows: a horizon, and every check passed
+# (columns horizon, horizon_source in quotes, checks_passed).
+grep -q '^pendulum,scaled-lqr,scaled-lqr,[0-9][0-9]*,"[^"]*",true,' "$work/out/certificates.csv" \
+  || fail "the pendulum/scaled-lqr certificate has no horizon or a failed check"
 grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/horizons.csv" || fail "horizons.csv has no pendulum/scaled-lqr row"
 # Captured first, then matched: under pipefail `list | grep -q` fails at random when grep exits at its
 # first match before `list` has written everything (SIGPIPE, status 141).
@@ -50,3 +57,7 @@ stock_list=$("$prefix/bin/tcbench" list)
 grep -q '^  pendulum ' <<<"$user_list" || fail "my-tcbench list does not list pendulum"
 if grep -q -e pendulum -e scaled-lqr <<<"$stock_list"; then fail "the stock tcbench lists the example's additions"; fi
 echo "example OK: pendulum and scaled-lqr in report.md, certificates.csv and horizons.csv"
+
+# The held-out project (tests/out_of_tree), against the same installed package: examples/ is the code
+# the docs show, so passing it proves little about a user's plant; this one the docs never show.
+bash tools/check-out-of-tree.sh "$prefix"
