@@ -49,6 +49,9 @@ grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/certificates.csv" || fail 
 # (columns horizon, horizon_source in quotes, checks_passed).
 grep -q '^pendulum,scaled-lqr,scaled-lqr,[0-9][0-9]*,"[^"]*",true,' "$work/out/certificates.csv" \
   || fail "the pendulum/scaled-lqr certificate has no horizon or a failed check"
+# ... and tcbench's audit backs its horizon (horizon_audit, after bound, bound_set, auto_options).
+grep -q '^pendulum,scaled-lqr,scaled-lqr,[0-9][0-9]*,"[^"]*",true,,"[^"]*","[^"]*",[^,]*,passed,' \
+  "$work/out/certificates.csv" || fail "the pendulum/scaled-lqr horizon is not backed by tcbench's audit"
 grep -q '^pendulum,scaled-lqr,scaled-lqr,' "$work/out/horizons.csv" || fail "horizons.csv has no pendulum/scaled-lqr row"
 # Captured first, then matched: under pipefail `list | grep -q` fails at random when grep exits at its
 # first match before `list` has written everything (SIGPIPE, status 141).

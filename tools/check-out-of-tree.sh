@@ -103,7 +103,7 @@ if cmp -s "$src/suite.toml" "$work/suite300.toml"; then fail "suite.toml has no 
 # Every horizon says what it rests on, and the Omega of lqr and lyapunov-quadratic is the one `auto`
 # chose for this plant (recorded in auto_options), so that the report may rank them.
 csv_select "$work/s150/certificates.csv" terminal horizon bound bound_set auto_options checks_passed \
-  > "$work/certificates.tsv"
+  horizon_audit > "$work/certificates.tsv"
 awk -F'\t' '
   { rows++ }
   $2 != "" && ($3 == "" || $4 == "") { print $1 ": a horizon without its bound or set"; bad = 1 }
@@ -115,8 +115,9 @@ awk -F'\t' '
     }
     seen[$1] = 1
   }
-  $1 == "lyapunov-quadratic" && ($2 == "" || $6 != "true") {
-    print "lyapunov-quadratic: no horizon or a failed check (horizon \"" $2 "\", checks_passed " $6 ")"; bad = 1
+  $1 == "lyapunov-quadratic" && ($2 == "" || $6 != "true" || $7 != "passed") {
+    print "lyapunov-quadratic: no horizon, a failed check or a horizon not backed (horizon \"" $2 \
+      "\", checks_passed " $6 ", horizon_audit " $7 ")"; bad = 1
   }
   END {
     if (!seen["lqr"] || !seen["lyapunov-quadratic"]) { print "no lqr or lyapunov-quadratic row"; bad = 1 }
@@ -219,6 +220,8 @@ expect_status 2 "$vdp" simulate --system van-der-pol --terminal none --horizon 5
 has "$work/err" "vdp-tcbench: --x0 [0,4] is outside the state box X: x2 = 4 must lie in [-3, 3]"
 expect_status 2 "$vdp" simulate --system van-der-pol --terminal lyapunov-quadratic --set rh=3 --horizon 5 --x0 1,0
 has "$work/err" "vdp-tcbench: strategy 'lyapunov-quadratic' has no option 'rh' (valid: rho, omega, samples, refine, seed)"
+expect_status 0 "$vdp" --help
+has_re "$work/out" '^vdp-tcbench: terminal-cost strategies'
 
 echo "== a trained cost kept in a file"
 expect_status 0 "$vdp" train --system van-der-pol --terminal lyapunov-quadratic --save "$work/cost.json"

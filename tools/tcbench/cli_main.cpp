@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
   // A worker process of a sweep (sweep/worker.hpp), started by `run` as this same executable: after
   // the program's setup, so that it knows the program's systems and strategies.
   if (argc == 2 && argv[1] == kSweepWorkerFlag) return run_sweep_worker();
-  CLI::App app{"tcbench: terminal-cost strategies for nonlinear MPC, benchmarked", program_name()};
+  // Named as the running program, like every message (a user's program built on tcbench is not "tcbench").
+  CLI::App app{fmt::format("{}: terminal-cost strategies for nonlinear MPC, benchmarked", program_name()),
+               program_name()};
   app.require_subcommand(1);
   app.set_version_flag("--version", version_text());
   const std::vector<std::pair<std::string, Runner>> verbs = {
