@@ -85,7 +85,11 @@ TEST_F(Provenance, TheDeclaredProgramAndItsExecutableAreRecorded) {
   const Environment env = read_environment_file(dir("out") + "/environment.json");
   EXPECT_EQ(env.program, "faulty_tcbench");
   EXPECT_EQ(env.program_version, "1.0");
-  EXPECT_EQ(env.executable, fs::canonical(faulty_binary()).string());
+  // The file that ran, relative to the working directory exactly when it lies under it.
+  EXPECT_EQ(fs::canonical(env.executable), fs::canonical(faulty_binary()));
+  const fs::path from_cwd = fs::canonical(faulty_binary()).lexically_relative(fs::current_path());
+  EXPECT_EQ(fs::path(env.executable).is_relative(), !from_cwd.empty() && *from_cwd.begin() != "..")
+      << env.executable;
   EXPECT_EQ(env.executable_size, fs::file_size(faulty_binary()));
   const std::string bytes = read_file_text(faulty_binary()).value();
   EXPECT_EQ(env.executable_fnv1a64, fmt::format("{:016x}", fnv1a64(bytes)));
@@ -175,7 +179,7 @@ list = [5]
   const Environment env = read_environment_file(tmp / "out/environment.json");
   EXPECT_EQ(env.program, "tcbench");
   EXPECT_EQ(env.program_version, kVersion);
-  EXPECT_EQ(env.executable, fs::canonical(test::tcbench_binary()).string());
+  EXPECT_EQ(fs::canonical(env.executable), fs::canonical(test::tcbench_binary()));
   const auto version = run_command(test::tcbench_binary() + " --version");
   EXPECT_EQ(version.out, "tcbench " + std::string(kVersion) + "\n");
   const auto declared = run_command("FAULTY_TCBENCH_VERSION=2.5 " + faulty_binary() + " --version");

@@ -54,6 +54,11 @@ ExecutableIdentity this_executable() {
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     e.path = exe.string();
+    const std::filesystem::path cwd = std::filesystem::current_path(ec);
+    if (!ec) {
+      const std::filesystem::path relative = exe.lexically_relative(cwd);
+      if (!relative.empty() && *relative.begin() != "..") e.path = relative.string();
+    }
     const auto size = std::filesystem::file_size(exe, ec);
     if (!ec) e.size = size;
     // The whole file at once: a few megabytes, once per run.

@@ -9,7 +9,10 @@
 namespace tcbench::detail {
 
 struct ExecutableIdentity {
-  std::string path;        ///< /proc/self/exe resolved; empty when it cannot be read
+  /// /proc/self/exe resolved, relative to the working directory when it lies under it (a report
+  /// committed with the repository names `build/release/tools/tcbench`, not one machine's checkout);
+  /// empty when it cannot be read.
+  std::string path;
   std::uint64_t size = 0;  ///< bytes
   /// The linker's NT_GNU_BUILD_ID note of the running program (GCC and Clang on Linux write one, a
   /// hash of the linked output), in hex as `readelf -n` and `file` print it; empty without one.
