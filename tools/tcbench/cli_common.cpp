@@ -121,8 +121,4 @@ std::string no_result_line(std::size_t errors, std::size_t crashed, std::size_t 
       program_name(), errors + crashed, rows, errors, crashed, dir, hint);
 }
 
-nlohmann::json json_number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 }  // namespace tcbench::cli

@@ -79,9 +79,6 @@ struct ProblemArgs {
 /// Adds --system, --terminal (both required), --set and --param to `cmd`.
 void add_problem_options(CLI::App& cmd, ProblemArgs& args);
 
-/// A number for JSON: null when not finite (JSON has no NaN or infinity).
-nlohmann::json json_number(double v);
-
 /// Registration of each verb: adds its subcommand and returns the function that runs it.
 using Runner = std::function<int()>;
 Runner add_list_command(CLI::App& app);

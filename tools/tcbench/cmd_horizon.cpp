@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "io/json_number.hpp"
 #include "tcbench/horizon.hpp"
 
 namespace tcbench::cli {
@@ -52,10 +53,8 @@ void check_value(bool ok, const std::string& flag, const char* requirement, doub
     throw UsageError(fmt::format("{} must be {}, got {}", flag, requirement, value));
 }
 
-// JSON has no infinity: the "absent" log terms (-inf) are written as null.
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
+// JSON for people (io/json_number.hpp): the "absent" log terms (-inf) are written as null.
+nlohmann::ordered_json number(double v) { return json_number_or_null<nlohmann::ordered_json>(v); }
 
 void put_terms(nlohmann::ordered_json& j, const hz::HorizonTerms& t) {
   j["gamma"] = t.gamma;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "cli_common.hpp"
+#include "io/json_number.hpp"
 #include "plural.hpp"
 #include "tcbench/closed_loop.hpp"
 #include "tcbench/error.hpp"
@@ -64,10 +65,6 @@ Scenario simulated_scenario(const SimulateArgs& a, const Problem& problem, const
   return s;
 }
 
-nlohmann::json json_number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const TrainedTerminal& trained,
                             const ClosedLoopSettings& loop) {
   nlohmann::json j;
@@ -79,9 +76,9 @@ nlohmann::json outcome_json(const SimulateArgs& a, const ResultRecord& r, const 
   j["message"] = r.message;
   j["x0"] = r.x0;
   j["closed_loop_cost"] = r.closed_loop_cost;
-  j["v_inf"] = json_number(r.v_inf);
+  j["v_inf"] = json_number_or_null(r.v_inf);
   j["v_inf_status"] = r.v_inf_status;
-  j["cost_ratio"] = json_number(r.cost_ratio);
+  j["cost_ratio"] = json_number_or_null(r.cost_ratio);
   j["converged"] = r.converged;
   j["slow"] = r.slow;
   j["more_steps"] = r.more_steps ? nlohmann::json(*r.more_steps) : nlohmann::json(nullptr);

@@ -1,10 +1,10 @@
 // tcbench train: trains one strategy offline on one problem and prints its certificate.
 #include <fmt/format.h>
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "io/json_number.hpp"
 #include "tcbench/systems/catalog.hpp"
 #include "terminal_file_args.hpp"
 
@@ -27,7 +27,7 @@ int run_train(const TrainArgs& a) {
     nlohmann::json j;
     j["system"] = a.system;
     j["terminal"] = a.terminal;
-    for (const auto& k : c.constants) j[k.name] = json_number(k.value);
+    for (const auto& k : c.constants) j[k.name] = json_number_or_null(k.value);
     j["horizon"] = c.horizon ? nlohmann::json(*c.horizon) : nlohmann::json(nullptr);
     j["horizon_source"] = c.horizon_source;
     j["bound"] = c.bound;
@@ -39,14 +39,14 @@ int run_train(const TrainArgs& a) {
     j["failed_checks"] = c.failed_checks();
     nlohmann::json constants = nlohmann::json::array();
     for (const auto& k : c.constants)
-      constants.push_back({{"name", k.name}, {"value", json_number(k.value)}, {"how", k.how}});
+      constants.push_back({{"name", k.name}, {"value", json_number_or_null(k.value)}, {"how", k.how}});
     j["constants"] = constants;
     const auto checks_json = [](const std::vector<SelfCheck>& list) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& s : list) {
         out.push_back({{"name", s.name},
                        {"passed", s.passed},
-                       {"worst_margin", json_number(s.worst_margin)},
+                       {"worst_margin", json_number_or_null(s.worst_margin)},
                        {"detail", s.detail}});
       }
       return out;

@@ -8,6 +8,7 @@
 #include <set>
 #include <utility>
 
+#include "io/json_number.hpp"
 #include "plural.hpp"
 #include "tcbench/io/file_text.hpp"
 #include "tcbench/spelling.hpp"
@@ -26,12 +27,8 @@ constexpr int kMaxDimension = std::numeric_limits<int>::max();
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-// A certificate value: a number, or "nan" / "inf" / "-inf", which JSON cannot hold as numbers.
-OrderedJson certificate_number(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return "nan";
-  return v > 0 ? "inf" : "-inf";
-}
+// A certificate value, which the file must give back as it was (io/json_number.hpp, lossless).
+OrderedJson certificate_number(double v) { return json_number_lossless<OrderedJson>(v); }
 
 OrderedJson certificate_json(const Certificate& c) {
   OrderedJson constants = OrderedJson::array();
@@ -141,14 +138,13 @@ void read_strategy(const CostFields& root, TerminalFile& f) {
   }
 }
 
-// A certificate value: a finite number or "nan" / "inf" / "-inf".
+// A certificate value: a finite number or "nan" / "inf" / "-inf" (io/json_number.hpp).
 double certificate_value(const CostFields& f, const std::string& name) {
   const Json& j = f.at(name);
   if (j.is_string()) {
-    const std::string s = j.get<std::string>();
-    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-    if (s == "inf" || s == "-inf") return (s == "inf" ? 1.0 : -1.0) * std::numeric_limits<double>::infinity();
-    f.fail(name, fmt::format("must be a number, \"nan\", \"inf\" or \"-inf\", got \"{}\"", s));
+    if (const auto v = json_number_lossless_value(j)) return *v;
+    f.fail(name,
+           fmt::format("must be a number, \"nan\", \"inf\" or \"-inf\", got \"{}\"", j.get<std::string>()));
   }
   return f.number(name);
 }

@@ -1,11 +1,12 @@
 #include "sweep/worker_protocol.hpp"
 
+#include <fmt/format.h>
 #include <sys/socket.h>
 
 #include <cerrno>
-#include <cmath>
-#include <limits>
 
+#include "io/json_number.hpp"
+#include "tcbench/error.hpp"
 #include "tcbench/terminal/cost_codec.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -14,20 +15,15 @@ namespace {
 
 using nlohmann::json;
 
-// JSON has no infinity or NaN (nlohmann writes null): those go as strings, every finite double as
-// a number, which nlohmann writes so that it reads back to the same double.
-json number(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return "nan";
-  return v > 0 ? "inf" : "-inf";
-}
+// Every number goes by the lossless policy of io/json_number.hpp: the row a worker solves must be
+// the row the parent would solve, bit for bit.
+json number(double v) { return json_number_lossless(v); }
 
+// Both ends are the same executable, so anything else is a bug in it, not bad input.
 double number_from(const json& j) {
-  if (j.is_number()) return j.get<double>();
-  const std::string text = j.get<std::string>();
-  if (text == "inf") return std::numeric_limits<double>::infinity();
-  if (text == "-inf") return -std::numeric_limits<double>::infinity();
-  return std::numeric_limits<double>::quiet_NaN();
+  if (const auto v = json_number_lossless_value(j)) return *v;
+  throw Error(
+      fmt::format("worker message: expected a number, \"nan\", \"inf\" or \"-inf\", got {}", j.dump()));
 }
 
 json numbers(const Vector& v) {
