@@ -18,6 +18,15 @@
 namespace tcbench {
 namespace {
 
+// The names to_string has always given (a failing test prints them): listed in EnumNames, unchanged.
+TEST(GreedyStatus, Names) {
+  EXPECT_EQ(to_string(GreedyStatus::kConverged), "converged");
+  EXPECT_EQ(to_string(GreedyStatus::kMaxIterations), "max-iterations");
+  EXPECT_EQ(to_string(GreedyStatus::kLineSearchFailed), "line-search-failed");
+  EXPECT_EQ(to_string(GreedyStatus::kNonFinite), "non-finite");
+  EXPECT_EQ(to_string(static_cast<GreedyStatus>(4)), "unknown");
+}
+
 // Central-difference gradient and Hessian of the objective in u.
 std::pair<Vector, Matrix> fd_derivatives(const GreedySolver& s, const Vector& x, const Vector& u, double h) {
   const auto m = u.size();

@@ -5,9 +5,9 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
+#include "tcbench/enum_names.hpp"
 #include "tcbench/error.hpp"
 
 namespace tcbench {
@@ -20,11 +20,11 @@ constexpr int kMaxRegularisations = 40;
 }  // namespace
 
 std::string_view to_string(GreedyStatus status) {
-  // In the order of the enumerators.
-  constexpr std::array<std::string_view, 4> kNames = {"converged", "max-iterations", "line-search-failed",
-                                                      "non-finite"};
-  const auto i = static_cast<std::size_t>(status);
-  return i < kNames.size() ? kNames[i] : "unknown";
+  // In the order of GreedyStatus.
+  static constexpr EnumNames<GreedyStatus, 4> kNames{
+      {"converged", "max-iterations", "line-search-failed", "non-finite"}};
+  static_assert(kNames.names.size() == static_cast<std::size_t>(GreedyStatus::kNonFinite) + 1);
+  return kNames(status);
 }
 
 void GreedySettings::validate() const {
