@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Fails when a shell script of the repository pipes into a reader that may exit before the writer is
 # done (grep -q/-m/-l, head). Under `set -o pipefail` such a pipeline fails at random: the writer gets
-# SIGPIPE (status 141) whenever the reader exits first, e.g. `tcbench list | grep -q orbital` failed 42
-# of 200 times on an idle machine. Capture the output first, then match it.
+# SIGPIPE (status 141) whenever the reader exits first: tcbench's list output piped into a quiet grep
+# for orbital failed 42 of 200 times on an idle machine. Capture the output first, then match it.
 # Usage: early_exit_pipelines.sh SOURCE_DIR
 set -euo pipefail
 cd "${1:?usage: $0 SOURCE_DIR}"

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "io/certificate_json.hpp"
 #include "io/json_number.hpp"
 #include "tcbench/systems/catalog.hpp"
 #include "terminal_file_args.hpp"
@@ -41,19 +42,10 @@ int run_train(const TrainArgs& a) {
     for (const auto& k : c.constants)
       constants.push_back({{"name", k.name}, {"value", json_number_or_null(k.value)}, {"how", k.how}});
     j["constants"] = constants;
-    const auto checks_json = [](const std::vector<SelfCheck>& list) {
-      nlohmann::json out = nlohmann::json::array();
-      for (const auto& s : list) {
-        out.push_back({{"name", s.name},
-                       {"passed", s.passed},
-                       {"worst_margin", json_number_or_null(s.worst_margin)},
-                       {"detail", s.detail}});
-      }
-      return out;
-    };
-    j["checks"] = checks_json(c.checks);
+    const auto number = [](double v) { return json_number_or_null(v); };
+    j["checks"] = self_checks_json<nlohmann::json>(c.checks, number);
     j["horizon_audit"] = c.horizon_audit();
-    j["audits"] = checks_json(c.audits);
+    j["audits"] = self_checks_json<nlohmann::json>(c.audits, number);
     if (!a.save.empty()) j["saved_to"] = a.save;
     fmt::print("{}\n", j.dump(2));
     return kExitOk;

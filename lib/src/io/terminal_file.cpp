@@ -8,6 +8,7 @@
 #include <set>
 #include <utility>
 
+#include "io/certificate_json.hpp"
 #include "io/json_number.hpp"
 #include "plural.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -34,16 +35,6 @@ OrderedJson certificate_json(const Certificate& c) {
   OrderedJson constants = OrderedJson::array();
   for (const auto& k : c.constants)
     constants.push_back({{"name", k.name}, {"value", certificate_number(k.value)}, {"how", k.how}});
-  const auto checks_json = [](const std::vector<SelfCheck>& list) {
-    OrderedJson out = OrderedJson::array();
-    for (const auto& s : list) {
-      out.push_back({{"name", s.name},
-                     {"passed", s.passed},
-                     {"worst_margin", certificate_number(s.worst_margin)},
-                     {"detail", s.detail}});
-    }
-    return out;
-  };
   OrderedJson auto_options = OrderedJson::array();
   for (const auto& a : c.auto_options)
     auto_options.push_back({{"name", a.name}, {"value", certificate_number(a.value)}});
@@ -53,8 +44,8 @@ OrderedJson certificate_json(const Certificate& c) {
           {"bound_set", c.bound_set},
           {"auto_options", auto_options},
           {"constants", constants},
-          {"checks", checks_json(c.checks)},
-          {"audits", checks_json(c.audits)}};
+          {"checks", self_checks_json<OrderedJson>(c.checks, certificate_number)},
+          {"audits", self_checks_json<OrderedJson>(c.audits, certificate_number)}};
 }
 
 // The path of the first number in `j` that is not finite, or nothing.

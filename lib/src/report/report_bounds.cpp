@@ -7,6 +7,7 @@
 
 #include "report/report_sections.hpp"
 #include "tcbench/report/markdown.hpp"
+#include "tcbench/terminal/certificate.hpp"
 
 namespace tcbench::detail {
 namespace {
@@ -46,7 +47,7 @@ BoundLegend bound_legend(const ReportContext& c, const std::string& system,
     const auto k = static_cast<std::size_t>(it - keys.begin());
     members[k].push_back(markdown_code(g.terminal));
     // A horizon whose hypotheses tcbench's audit refuted keeps its number but says so where it is read.
-    const bool backed = r->horizon_audit != "failed";
+    const bool backed = r->horizon_audit != kHorizonAuditFailed;
     unbacked = unbacked || !backed;
     out.cell[g.terminal] = fmt::format("[{}]{}", k + 1, backed ? "" : " not backed");
   }

@@ -126,7 +126,7 @@ std::string unbacked_horizons_text(const std::vector<std::string>& terminals,
   std::string out;
   for (std::size_t k = 0; k < shown.size(); ++k) {
     const CertificateRecord& r = *shown[k];
-    if (r.horizon_audit != "failed") continue;
+    if (r.horizon_audit != kHorizonAuditFailed) continue;
     out += fmt::format(
         "* The theoretical N = {} of {} is not backed: its gamma ({}) does not bound the value functions "
         "V_N' / l(x, 0) on B_eps that its horizon formula needs (largest ratio {} at N' = {}).\n",

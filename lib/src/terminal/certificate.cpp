@@ -39,11 +39,11 @@ std::vector<std::string> Certificate::failed_checks() const {
 std::string Certificate::horizon_audit() const {
   if (!horizon) return {};
   if (!std::all_of(audits.begin(), audits.end(), [](const SelfCheck& a) { return a.passed; }))
-    return "failed";
+    return kHorizonAuditFailed;
   const bool none_applied = std::all_of(audits.begin(), audits.end(), [](const SelfCheck& a) {
     return a.detail.starts_with(kNotCheckedPrefix);
   });
-  return none_applied ? kNotCheckedPrefix : "passed";
+  return none_applied ? kNotCheckedPrefix : kHorizonAuditPassed;
 }
 
 void Certificate::set_auto(const std::string& name, double value) {

@@ -62,8 +62,12 @@ inline constexpr const char* kSeedTheorem5ReadingB = "seed Thm 5, reading B";
 inline constexpr const char* kKohlerAllgowerTail = "Kohler-Allgower N_KA(M) (reconstructed)";
 inline constexpr const char* kGruneAlphaN = "Grune sharp alpha_N";
 
-/// How the detail of a check or audit that did not apply begins.
+/// How the detail of a check or audit that did not apply begins (and Certificate::horizon_audit()'s
+/// verdict when none applied).
 inline constexpr const char* kNotCheckedPrefix = "not checked";
+/// Certificate::horizon_audit()'s other verdicts, as certificates.csv writes them.
+inline constexpr const char* kHorizonAuditPassed = "passed";
+inline constexpr const char* kHorizonAuditFailed = "failed";
 
 struct Certificate {
   std::string strategy;
