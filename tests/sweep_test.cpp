@@ -190,18 +190,23 @@ TEST_F(SweepTest, SecondSignalsKillsAndCutRowsLoseNothingFinished) {
   // Starts a slow run of the suite in the background (timing mode repeats every closed loop 5 times,
   // so each scenario takes most of a second or more; the rows are the same), waits until its first row
   // is on disk (waiting up to 5 minutes, for the sanitizer builds), so that the scenario loop is
-  // running, then runs `signals` with $pid set.
+  // running, then runs `signals` with $pid set and the run's stderr in $err (printed after it ends).
   const auto interrupted_run = [&](const std::string& out, const std::string& signals) {
-    return run_command("(" + tcbench_binary() + " run " + suite_ + " --timing --timing-repeats 5 -q --out " +
-                           out + " & pid=$!; for i in $(seq 6000); do [ \"$(wc -l < " + out +
+    return run_command("(err=" + out + ".stderr; " + tcbench_binary() + " run " + suite_ +
+                           " --timing --timing-repeats 5 -q --out " + out +
+                           " 2> $err & pid=$!; for i in $(seq 6000); do [ \"$(wc -l < " + out +
                            "/results.csv 2>/dev/null)\" -ge 2 ] && break; sleep 0.05; done; " + signals +
-                           "; wait $pid; echo exit=$?)",
+                           "; wait $pid; code=$?; cat $err; echo exit=$code)",
                        true);
   };
 
-  // First SIGTERM: no new scenarios. Second, 50 ms later, while a scenario is still running: drop it
-  // and exit at once with 128 + SIGTERM, saying how to resume.
-  const auto r = interrupted_run(dir("cut"), "kill -TERM $pid; sleep 0.05; kill -TERM $pid");
+  // First SIGTERM: no new scenarios. Second, once the first has been handled (two SIGTERMs sent before
+  // the process runs its handler merge into one, so a fixed delay fails on a loaded machine), while a
+  // scenario is still running: drop it and exit at once with 128 + SIGTERM, saying how to resume.
+  const auto r =
+      interrupted_run(dir("cut"),
+                      "kill -TERM $pid; for i in $(seq 3000); do grep -q 'stopping: no new scenarios' "
+                      "$err && break; sleep 0.01; done; kill -TERM $pid");
   EXPECT_NE(r.out.find("exit=143"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stopping: no new scenarios"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("resume with: tcbench run " + suite_ + " --out " + dir("cut") + " --resume"),
