@@ -9,7 +9,7 @@ install(TARGETS tcbench_core tcbench_cli EXPORT tcbenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tcbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/ ${PROJECT_SOURCE_DIR}/tools/include/
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 # The one generated header, named as a file: a directory variable that were empty here would make
 # install(DIRECTORY) copy the file system's root.

@@ -7,9 +7,7 @@
 
 #include <cmath>
 #include <numbers>
-#include <tcbench/error.hpp>
-#include <tcbench/systems/autodiff_system.hpp>
-#include <tcbench/systems/catalog.hpp>
+#include <tcbench/extend.hpp>
 
 #include "extensions.hpp"
 

@@ -9,22 +9,13 @@
 // can keep the trained cost.
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <tcbench/horizon.hpp>
-#include <tcbench/lqr.hpp>
-#include <tcbench/random.hpp>
-#include <tcbench/stopwatch.hpp>
-#include <tcbench/terminal/auto_defaults.hpp>
-#include <tcbench/terminal/cost_codec.hpp>
-#include <tcbench/terminal/option_table.hpp>
-#include <tcbench/terminal/sampling.hpp>
-#include <tcbench/terminal/tabled_strategy.hpp>
+#include <tcbench/extend.hpp>
 #include <utility>
 #include <vector>
 
@@ -203,13 +194,11 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   // The seed's Theorem 5 asks for c < 1 in V_f(f(x, Kx)) - V_f(x) <= -l(x, Kx) + c l(x, 0); a negative
   // defect is a margin the theorem has no use for, so c = max(c_sampled, 0).
   const double c_used = std::max(c_sampled, 0.0);
-  const double vf_ratio =
-      o.alpha * Eigen::GeneralizedSelfAdjointEigenSolver<Matrix>(lqr.P, Q).eigenvalues().maxCoeff();
-  const double epsilon = w.omega * w.omega / Q.inverse().diagonal().maxCoeff();
-  double vbar = 0.0;
-  const Matrix corners = tcbench::box_vertices(problem.system->state_box());
-  for (Eigen::Index j = 0; j < corners.cols(); ++j)
-    vbar = std::max(vbar, problem.cost.state_part(corners.col(j)));
+  // tcbench's compiled helpers, not Eigen's eigensolvers in this file: they would add about 10 s to
+  // its build (docs/extending.md, "Build time").
+  const double vf_ratio = o.alpha * tcbench::lqr_local::max_generalized_eigenvalue(lqr.P, Q);
+  const double epsilon = tcbench::lqr_local::epsilon_in_box(Q, omega);
+  const double vbar = tcbench::lqr_local::max_state_cost(Q, problem.system->state_box());
   c.set("alpha", o.alpha, "option alpha");
   c.set("omega", w.omega, "Omega = [-omega, omega]^nx");
   c.set("c_sampled", c_sampled,
@@ -223,7 +212,7 @@ void certify(const tcbench::Problem& problem, const tcbench::LqrSolution& lqr, c
   c.checks.push_back(decrease_check(problem, lqr, V, omega, c_used, o.samples, o.seed));
   // Positivity on X: V_f = alpha x'Px is positive away from 0 exactly when P is positive definite (an
   // eigenvalue, not samples, decides it for a quadratic; a general V_f needs samples of X).
-  const double lambda_min = Eigen::SelfAdjointEigenSolver<Matrix>(lqr.P).eigenvalues().minCoeff();
+  const double lambda_min = tcbench::lqr_local::min_eigenvalue(lqr.P);
   c.checks.push_back(
       {"positive_on_x", lambda_min > 0.0, lambda_min, "lambda_min(P) > 0: V_f(x) > 0 for x != 0"});
   // What the horizon rests on (docs/theory.md §8.1): the seed's Theorem 5 with constants on that box.

@@ -9,12 +9,21 @@ target_compile_features(tcbench_core PUBLIC cxx_std_20)
 # by the top-level CMakeLists.txt).
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in ${TCBENCH_GENERATED_INCLUDE_DIR}/tcbench/version.hpp
                @ONLY)
-# include/ holds the public headers (installed); src/ the sources and the private headers.
+# include/ holds the public headers, the only ones installed: what a user's system, strategy and main
+# need (tcbench/extend.hpp includes them all). internal/ holds the headers tcbench's own CLI, tests and
+# benchmarks share with the library (the sweeper, suites, reports, I/O, the built-in strategies), and
+# src/ the sources with the headers private to one folder; neither is installed, so both may change
+# without breaking a user's build.
 target_include_directories(tcbench_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${TCBENCH_GENERATED_INCLUDE_DIR}>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The internal headers for tcbench's own CLI, tests, benchmarks and fuzzers; never exported (linked
+# as $<BUILD_INTERFACE:tcbench_internal>).
+add_library(tcbench_internal INTERFACE)
+target_include_directories(tcbench_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/internal
+                                                      ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Ipopt and toml++ are private, but a static library passes them on to the final link (the
 # installed tcbenchConfig.cmake finds them again).
 target_link_libraries(tcbench_core

@@ -11,7 +11,7 @@ add_executable(example_tcbench ${TCBENCH_EXAMPLE_SOURCES})
 target_link_libraries(example_tcbench PRIVATE tcbench::cli tcbench_warnings)
 # A tcbench program with a terminal cost that crashes, for the crash-isolation tests.
 add_executable(faulty_tcbench support/faulty_tcbench.cpp)
-target_link_libraries(faulty_tcbench PRIVATE tcbench::cli tcbench_warnings)
+target_link_libraries(faulty_tcbench PRIVATE tcbench::cli tcbench_internal tcbench_warnings)
 foreach(source ${TCBENCH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -20,8 +20,9 @@ foreach(source ${TCBENCH_TEST_SOURCES})
   if(name STREQUAL "registration_test")
     target_link_libraries(${name} PRIVATE tcbench::cli)
   endif()
-  # Tests are white-box: they may include the private headers of lib/src as well.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+  # Tests are white-box: they may include the internal headers (lib/internal) and those private to a
+  # folder of lib/src as well.
+  target_link_libraries(${name} PRIVATE tcbench_internal)
   target_compile_definitions(${name} PRIVATE TCBENCH_BINARY="$<TARGET_FILE:tcbench>"
                                              TCBENCH_EXAMPLE_BINARY="$<TARGET_FILE:example_tcbench>"
                                              TCBENCH_FAULTY_BINARY="$<TARGET_FILE:faulty_tcbench>"

@@ -1,15 +1,15 @@
-// The Riccati recursion of the Riccati back end (lib/src/ocp/riccati_kkt.hpp, header-only and private to
-// the library, so included by path) against a dense solve of the same KKT system [H J'; J -D], with D = 0
-// (Newton steps) and D > 0 (restoration phase), on random stage data: the step and the multipliers
-// agree, and the recursion's Cholesky succeeds exactly when the dense KKT matrix has the inertia (n, m, 0)
-// that the interior-point method needs.
+// The Riccati recursion of the Riccati back end (lib/src/ocp/riccati_kkt.hpp, header-only and private
+// to the library; tests reach it through tcbench_internal's include directories) against a dense solve
+// of the same KKT system [H J'; J -D], with D = 0 (Newton steps) and D > 0 (restoration phase), on
+// random stage data: the step and the multipliers agree, and the recursion's Cholesky succeeds exactly
+// when the dense KKT matrix has the inertia (n, m, 0) that the interior-point method needs.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <random>
 
-#include "../lib/src/ocp/riccati_kkt.hpp"
+#include "ocp/riccati_kkt.hpp"
 
 namespace tcbench::detail {
 namespace {

@@ -25,16 +25,27 @@ for f in lib/cmake/tcbench/tcbenchConfig.cmake lib/cmake/tcbench/tcbenchConfigVe
          bin/tcbench; do
   [[ -e "$prefix/$f" ]] || fail "the install has no $f"
 done
-# Private headers stay private.
-[[ ! -e "$prefix/include/tcbench/io/toml_reader.hpp" && ! -e "$prefix/include/tcbench/io/process.hpp" ]] \
-  || fail "a private header was installed"
+# The installed headers are exactly the public ones (lib/include) and the generated version.hpp: none
+# of lib/internal or lib/src, which may change without notice.
+installed=$(cd "$prefix/include" && find tcbench -name '*.hpp' | LC_ALL=C sort)
+public=$( (cd lib/include && find tcbench -name '*.hpp'; echo tcbench/version.hpp) | LC_ALL=C sort)
+[[ "$installed" == "$public" ]] || fail "the installed headers are not the public ones: $(diff <(echo "$public") \
+  <(echo "$installed") | grep '^[<>]' | tr '\n' ' ')"
+echo "== each of the $(wc -l <<<"$installed") installed headers compiles on its own"
+# A user may include any one of them alone; -fsyntax-only: parsing and instantiation, no code.
+# shellcheck disable=SC2016
+xargs -P2 -I{} sh -c 'printf "#include <%s>\n" "$1" | c++ -std=c++20 -fsyntax-only -Wall -Wextra -Werror \
+  -isystem /usr/include/eigen3 -I"$2/include" -x c++ - || { echo "check-example: $1 does not compile on its own" >&2; exit 255; }' \
+  _ {} "$prefix" <<<"$installed"
 
 echo "== build examples/ against the installed package only"
 # Warnings are errors, as in tcbench's own build: this is the code docs/extending.md shows a user.
 cmake -S examples -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" \
   "-DCMAKE_CXX_FLAGS=-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror" > "$work/configure.log" \
   || { cat "$work/configure.log"; fail "configuring examples/ failed"; }
+start=$(date +%s.%N)
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; fail "building examples/ failed"; }
+echo "built in $(printf '%.1f' "$(bc <<<"$(date +%s.%N) - $start")") s"
 
 echo "== run examples/suite.toml"
 start=$(date +%s)

@@ -16,7 +16,7 @@ set_source_files_properties(${lib_src}/io/csv.cpp ${lib_src}/io/toml_reader.cpp 
 
 foreach(target csv suite)
   add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
-  target_link_libraries(${target}_fuzzer PRIVATE tcbench::core tcbench_warnings)
+  target_link_libraries(${target}_fuzzer PRIVATE tcbench::core tcbench_internal tcbench_warnings)
   target_compile_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -85,6 +85,10 @@ double max_generalized_eigenvalue(const Matrix& M, const Matrix& Q) {
   return Eigen::SelfAdjointEigenSolver<Matrix>(S, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
 }
 
+double min_eigenvalue(const Matrix& M) {
+  return Eigen::SelfAdjointEigenSolver<Matrix>(M, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+}
+
 double max_state_cost(const Matrix& Q, const Box& X) {
   const int n = X.dim();
   if (Q.rows() != n || Q.cols() != n) throw Error("max_state_cost: Q and the box have different dimensions");

@@ -38,6 +38,11 @@ Matrix riccati_step(const Matrix& P, const Matrix& A, const Matrix& B, const Mat
 /// definite.
 double max_generalized_eigenvalue(const Matrix& M, const Matrix& Q);
 
+/// The smallest eigenvalue of the symmetric matrix M (its lower triangle is read), e.g. to check that
+/// a quadratic V_f = x'Px is positive definite. Compiled in the library, as the function above: Eigen's
+/// eigensolvers are among its costliest templates to instantiate in a user's file.
+double min_eigenvalue(const Matrix& M);
+
 /// max over the state box of l(x, 0) = x'Qx (a convex function: attained at a vertex, all 2^nx are
 /// enumerated). The default vbar of "lqr-tail" and "lqr", the plausible choice of theory §9 item 1
 /// (vbar = 50 for the orbital problem). +inf for an unbounded box; throws tcbench::Error for nx > 20.

@@ -7,9 +7,10 @@
 ///  * make (the StrategyFactory) parses and checks the options and throws tcbench::Error naming the
 ///    option; it trains nothing. The suite parser calls it to validate a suite.
 ///  * train() runs once per (system, options) of a sweep, before the closed loops, on the thread that
-///    runs the sweep; it may use threads of its own (oneTBB) and solve OCPs (ocp/ipopt_solver.hpp, one
-///    solver per thread). It must be deterministic: the same problem and options give the same cost,
-///    bit for bit, so that results do not depend on the run, the thread count or the shard.
+///    runs the sweep; it may use threads of its own (oneTBB) and solve OCPs (make_ocp_solver,
+///    ocp/ocp_solver.hpp, one solver per thread). It must be deterministic: the same problem and
+///    options give the same cost, bit for bit, so that results do not depend on the run, the thread
+///    count or the shard.
 ///  * The TerminalCost it returns is then shared read-only by every worker thread at once
 ///    (terminal/terminal_cost.hpp: const, thread-safe, no allocation in the OCP callbacks).
 ///  * The Certificate (terminal/certificate.hpp) goes to certificates.csv and the report as it is.
