@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "io/stored_record.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/sweep/minimal_horizons.hpp"
@@ -147,6 +148,40 @@ TEST(ResultsSchema, RecordsReadBackAsWritten) {
   const auto header = results_header(2);
   const auto ratio_at = std::find(header.begin(), header.end(), "cost_ratio") - header.begin();
   EXPECT_EQ(result_fields(inf, 2)[static_cast<std::size_t>(ratio_at)], "");
+}
+
+// A row handed over as its fields (a worker's answer, a row just written) decodes to the record
+// results.csv gives back: an infinity is missing there, as in the file.
+TEST(ResultsSchema, OneRowReadsFromItsFieldsAsFromTheFile) {
+  ResultRecord inf = sample_record();
+  inf.cost_ratio = std::numeric_limits<double>::infinity();
+  const std::vector<std::string> fields = result_fields(inf, 2);
+  const ResultRecord back = read_result_fields(fields, 2, "worker answer");
+  EXPECT_EQ(result_fields(back, 2), fields);
+  EXPECT_TRUE(std::isnan(back.cost_ratio));
+  const auto file = read_result_records(read_csv_string(table_text(results_header(2), {fields}), "r.csv"));
+  EXPECT_EQ(result_fields(file.at(0), 2), result_fields(back, 2));
+  std::vector<std::string> short_row = fields;
+  short_row.pop_back();
+  EXPECT_THROW((void)read_result_fields(short_row, 2, "worker answer"), Error);
+}
+
+// What the sweep keeps of a row it wrote, without reading it back, is what reading it back gives.
+TEST(ResultsSchema, AStoredRowIsTheRowReadBack) {
+  ResultRecord r = sample_record();
+  r.cost_ratio = std::numeric_limits<double>::infinity();
+  r.v_inf = -std::numeric_limits<double>::infinity();
+  r.final_state_norm = -0.0;
+  r.x0 = {0.4, std::numeric_limits<double>::quiet_NaN(), 0.1};  // read up to the empty x0_2
+  const ResultRecord stored = detail::stored_result(r, 2);
+  const ResultRecord back = read_result_fields(result_fields(r, 2), 2, "row");
+  EXPECT_EQ(result_fields(stored, 2), result_fields(back, 2));
+  EXPECT_EQ(stored.x0, back.x0);
+  EXPECT_TRUE(std::isnan(stored.cost_ratio) && std::isnan(stored.v_inf));
+  EXPECT_TRUE(std::signbit(stored.final_state_norm));
+  ResultRecord wide = sample_record();  // more states than the table has columns for
+  wide.x0 = {1.0, 2.0, 3.0};
+  EXPECT_EQ(detail::stored_result(wide, 2).x0, (std::vector<double>{1.0, 2.0}));
 }
 
 TEST(ResultsSchema, BadFieldsNameFileLineAndColumn) {

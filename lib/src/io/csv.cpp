@@ -246,6 +246,12 @@ std::string csv_line(const std::vector<std::string>& fields) {
   return out;
 }
 
+std::string csv_text(const CsvTable& table) {
+  std::string text = csv_line(table.header);
+  for (const auto& row : table.rows) text += csv_line(row);
+  return text;
+}
+
 std::string format_number(double value) { return fmt::format("{}", value); }
 
 std::string format_number_or_empty(double value) {

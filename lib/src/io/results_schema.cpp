@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/stored_record.hpp"
 #include "io/table_columns.hpp"
 
 namespace tcbench {
@@ -159,6 +160,28 @@ std::vector<ResultRecord> read_result_records(const CsvTable& table) {
   return records;
 }
 
+ResultRecord detail::stored_result(ResultRecord record, int max_nx) {
+  store_fields(record, result_columns_before_x0());
+  store_fields(record, result_columns_after_x0());
+  // x0_1 .. x0_max_nx, read up to the first empty one.
+  std::size_t kept = 0;
+  while (kept < record.x0.size() && kept < static_cast<std::size_t>(std::max(max_nx, 0)) &&
+         std::isfinite(record.x0[kept]))
+    ++kept;
+  record.x0.resize(kept);
+  return record;
+}
+
+ResultRecord read_result_fields(std::vector<std::string> fields, int max_nx, std::string source) {
+  CsvTable table{std::move(source), results_header(max_nx), {}, {}};
+  if (fields.size() != table.header.size()) {
+    throw Error(fmt::format("{}: {} fields, not the {} of a results row", table.source, fields.size(),
+                            table.header.size()));
+  }
+  table.rows.push_back(std::move(fields));
+  return std::move(read_result_records(table).front());
+}
+
 std::vector<std::string> horizons_header() {
   std::vector<std::string> h;
   detail::append_names(horizon_columns(), h);
@@ -169,6 +192,12 @@ std::vector<std::string> horizon_fields(const HorizonRecord& record) {
   std::vector<std::string> fields;
   detail::append_fields(record, horizon_columns(), fields);
   return fields;
+}
+
+CsvTable horizons_table(const std::vector<HorizonRecord>& records, std::string source) {
+  CsvTable table{std::move(source), horizons_header(), {}, {}};
+  for (const auto& h : records) table.rows.push_back(horizon_fields(h));
+  return table;
 }
 
 std::vector<HorizonRecord> read_horizon_records(const CsvTable& table) {
@@ -187,7 +216,7 @@ std::optional<double> CertificateRecord::constant(std::string_view name) const {
   return std::nullopt;
 }
 
-std::string certificates_text(const std::vector<CertificateRecord>& records) {
+CsvTable certificates_table(const std::vector<CertificateRecord>& records, std::string source) {
   std::vector<std::string> names;  // the union of constant names, in first-seen order
   for (const auto& r : records) {
     for (const auto& [name, value] : r.constants) {
@@ -198,7 +227,7 @@ std::string certificates_text(const std::vector<CertificateRecord>& records) {
   detail::append_names(certificate_columns_before_constants(), header);
   header.insert(header.end(), names.begin(), names.end());
   detail::append_names(certificate_columns_after_constants(), header);
-  std::string text = csv_line(header);
+  CsvTable table{std::move(source), std::move(header), {}, {}};
   for (const auto& r : records) {
     std::vector<std::string> fields;
     detail::append_fields(r, certificate_columns_before_constants(), fields);
@@ -208,9 +237,13 @@ std::string certificates_text(const std::vector<CertificateRecord>& records) {
       fields.push_back(it == r.constants.end() ? std::string() : format_number_or_empty(it->second));
     }
     detail::append_fields(r, certificate_columns_after_constants(), fields);
-    text += csv_line(fields);
+    table.rows.push_back(std::move(fields));
   }
-  return text;
+  return table;
+}
+
+std::string certificates_text(const std::vector<CertificateRecord>& records) {
+  return csv_text(certificates_table(records, "certificates.csv"));
 }
 
 std::vector<std::string> certificate_fixed_columns() {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -73,6 +74,19 @@ template <typename Record>
 void append_fields(const Record& record, const std::vector<TableColumn<Record>>& columns,
                    std::vector<std::string>& out) {
   for (const auto& c : columns) out.push_back(column_text(record, c));
+}
+
+// A field as reading its text gives it back: a non-finite number is written empty and read as missing;
+// every other type reads back as it was.
+inline void store_field(double& v) {
+  if (!std::isfinite(v)) v = kMissingNumber;
+}
+template <typename Value>
+void store_field(Value& /*unchanged*/) {}
+
+template <typename Record>
+void store_fields(Record& record, const std::vector<TableColumn<Record>>& columns) {
+  for (const auto& c : columns) std::visit([&](auto member) { store_field(record.*member); }, c.field);
 }
 
 template <typename Record>

@@ -10,8 +10,8 @@
 #include "sweep/scenario_row.hpp"
 #include "sweep/worker_handshake.hpp"
 #include "sweep/worker_protocol.hpp"
-#include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
+#include "tcbench/io/results_schema.hpp"
 #include "tcbench/stopwatch.hpp"
 
 namespace tcbench::detail {
@@ -19,14 +19,11 @@ namespace {
 
 using nlohmann::json;
 
-// A row as a worker sent it (results.csv fields), read back through the table's own reader: what the
-// sweep records is then what a resumed run would read from results.csv.
+// A row as a worker sent it (results.csv fields), decoded once by the table's own reader: what the
+// sweep records is then what results.csv holds and a resumed run would read.
 ResultRecord parse_row(const json& fields, int max_nx) {
-  const std::string text =
-      csv_line(results_header(max_nx)) + csv_line(fields.get<std::vector<std::string>>());
-  std::vector<ResultRecord> rows = read_result_records(read_csv_string(text, "worker answer"));
-  if (rows.size() != 1) throw Error("worker answer: not one results row");
-  return std::move(rows.front());
+  if (!fields.is_array()) throw Error("worker answer: the row is not a list of fields");
+  return read_result_fields(fields.get<std::vector<std::string>>(), max_nx, "worker answer");
 }
 
 // Adds the wall time of its scope to a sweep's solving time.

@@ -67,6 +67,9 @@ std::string csv_escape(std::string_view field);
 /// least one field, so an empty vector gives the same line as {""}.
 std::string csv_line(const std::vector<std::string>& fields);
 
+/// The whole table as CSV text: its header line, then one line per row (csv_line).
+std::string csv_text(const CsvTable& table);
+
 /// Shortest text that parses back to exactly `value` (fmt "{}": 0.1 -> "0.1", 1.0 -> "1",
 /// 1e-05 -> "1e-05"); "inf", "-inf" and "nan" for non-finite values. A NaN that means "not
 /// available" should be written as an empty field instead: that is the caller's decision (see

@@ -133,6 +133,10 @@ std::vector<std::string> result_fields(const ResultRecord& record, int max_nx);
 /// x0_index and status; throws tcbench::Error "SOURCE:LINE: 'column' must be ..., got '...'" for a
 /// field that does not parse.
 std::vector<ResultRecord> read_result_records(const CsvTable& table);
+/// One row from its fields (a worker's answer, a row just written): the record results.csv gives
+/// back for them, e.g. an infinity missing as it is there. `source` names the row in the errors of
+/// read_result_records, and when the fields are not as many as results_header(max_nx).
+ResultRecord read_result_fields(std::vector<std::string> fields, int max_nx, std::string source);
 
 /// The `bound` of a search that found nothing while some of its loops failed on a non-finite model value.
 inline constexpr std::string_view kModelNotFiniteBound = "model_not_finite";
@@ -166,6 +170,8 @@ struct HorizonRecord {
 
 std::vector<std::string> horizons_header();
 std::vector<std::string> horizon_fields(const HorizonRecord& record);
+/// horizons.csv as a table (`source` its name in messages): what a file written from it holds.
+CsvTable horizons_table(const std::vector<HorizonRecord>& records, std::string source);
 /// Requires the columns system and terminal.
 std::vector<HorizonRecord> read_horizon_records(const CsvTable& table);
 
@@ -195,8 +201,10 @@ struct CertificateRecord {
   [[nodiscard]] std::optional<double> constant(std::string_view name) const;
 };
 
-/// The whole certificates.csv: header (fixed columns, the union of constant names, error, timings)
-/// and one line per record, in the given order.
+/// The whole certificates.csv as a table: header (fixed columns, the union of constant names, error,
+/// timings) and one row per record, in the given order; `source` is its name in messages.
+CsvTable certificates_table(const std::vector<CertificateRecord>& records, std::string source);
+/// csv_text(certificates_table(records)).
 std::string certificates_text(const std::vector<CertificateRecord>& records);
 /// Requires the columns system and terminal; every column that is not a fixed one is a constant.
 std::vector<CertificateRecord> read_certificate_records(const CsvTable& table);
