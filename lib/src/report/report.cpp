@@ -119,8 +119,11 @@ std::string head(const ReportContext& c, const ReportResult& result) {
 }  // namespace
 
 ReportResult write_report(const std::string& dir, const ReportOptions& options) {
-  ReportContext c(dir, options);
-  detail::load_report_inputs(c);
+  return write_report(dir, read_report_inputs(dir), options);
+}
+
+ReportResult write_report(const std::string& dir, ReportInputs inputs, const ReportOptions& options) {
+  ReportContext c(dir, options, std::move(inputs));
   ReportResult result;
   count_statuses(c, result);
   // The body first (it renders the plots), then the head, which summarises the plot outcome.

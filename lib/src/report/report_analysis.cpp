@@ -29,7 +29,7 @@ std::optional<double> as_optional(std::optional<int> v) {
   return static_cast<double>(*v);
 }
 
-std::vector<std::string> report_systems(const ReportInputs& in) {
+std::vector<std::string> report_systems(const ReportData& in) {
   std::set<std::string> set;
   for (const auto& r : in.results) set.insert(r.system);
   for (const auto& [key, h] : in.horizons) set.insert(std::get<0>(key));
@@ -43,7 +43,7 @@ std::vector<std::string> report_systems(const ReportInputs& in) {
 
 namespace {
 
-std::vector<std::string> terminals_of(const ReportInputs& in, const Order& order, const std::string& system) {
+std::vector<std::string> terminals_of(const ReportData& in, const Order& order, const std::string& system) {
   std::set<std::string> set;
   for (const auto& r : in.results) {
     if (r.system == system) set.insert(r.terminal);
@@ -63,7 +63,7 @@ std::vector<std::string> terminals_of(const ReportInputs& in, const Order& order
 
 }  // namespace
 
-std::vector<Group> groups_of(const ReportInputs& in, const Order& terminal_order, const std::string& system) {
+std::vector<Group> groups_of(const ReportData& in, const Order& terminal_order, const std::string& system) {
   std::vector<Group> groups;
   for (const auto& terminal : terminals_of(in, terminal_order, system)) {
     std::map<std::string, Group> by_profile;

@@ -29,10 +29,10 @@ std::optional<double> as_optional(double v);
 std::optional<double> as_optional(std::optional<int> v);
 
 /// Every system label of any input, in suite order, then by name.
-std::vector<std::string> report_systems(const ReportInputs& in);
+std::vector<std::string> report_systems(const ReportData& in);
 /// The groups of `system`: terminals in `terminal_order` (every terminal of any input, a terminal
 /// without rows as one empty group), each split by solver profile (default first).
-std::vector<Group> groups_of(const ReportInputs& in, const Order& terminal_order, const std::string& system);
+std::vector<Group> groups_of(const ReportData& in, const Order& terminal_order, const std::string& system);
 /// "terminal (profile)" when several profiles are shown, else "terminal".
 std::string group_label(const Group& g, bool with_profile);
 /// The first solver profile with rows.

@@ -1,6 +1,7 @@
 #pragma once
-// What the report is built from and what it collects while it renders: the inputs read from an
-// output directory (report_inputs.cpp), and the plots and notes the sections produce. Private.
+// What the report is built from and what it collects while it renders: its inputs
+// (tcbench/report/report_inputs.hpp, read or handed over), and the plots and notes the sections
+// produce. Private.
 
 #include <filesystem>
 #include <map>
@@ -16,6 +17,7 @@
 #include "tcbench/report/environment.hpp"
 #include "tcbench/report/plots.hpp"
 #include "tcbench/report/report.hpp"
+#include "tcbench/report/report_inputs.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/shard_record.hpp"
 
@@ -37,40 +39,28 @@ class Order {
 /// The order of solver profiles: "default" first, then by name.
 const Order& profile_order();
 
-/// The files of an output directory the report reads.
-struct ReportInputs {
-  std::vector<ResultRecord> results;
-  /// DIR/suite.toml as parsed (the copy a sweep keeps), and its text; `suite_problem` says why
-  /// it could not be parsed (the text is still echoed).
-  std::optional<SuiteSpec> suite;
-  std::optional<std::string> suite_text;
-  std::string suite_problem;
-  std::vector<HorizonRecord> horizon_records;     ///< horizons.csv
-  std::map<HorizonKey, HorizonSummary> horizons;  ///< its "converges" rows per terminal and profile
-  std::optional<std::vector<CertificateRecord>> certificates;
-  std::optional<CsvTable> quadratic_parts;
-  std::optional<std::string> notes_text;
-  std::optional<Environment> environment;
-  std::optional<ShardRecord> shard;  ///< shard.json: which shards of the suite results.csv holds
+/// The report's inputs with what the sections look up in them: the "converges" rows of horizons.csv
+/// summarised per terminal and profile.
+struct ReportData : ReportInputs {
+  explicit ReportData(ReportInputs inputs);
 
-  /// Labels in suite order (empty without a suite).
-  [[nodiscard]] std::vector<std::string> system_labels() const;
-  [[nodiscard]] std::vector<std::string> terminal_labels() const;
+  std::map<HorizonKey, HorizonSummary> horizons;
+
+  /// horizons.csv's rows (none when it is absent).
+  [[nodiscard]] const std::vector<HorizonRecord>& horizon_rows() const;
   /// The summary of (system, terminal, profile), or nullptr.
   [[nodiscard]] const HorizonSummary* horizon(const std::string& system, const std::string& terminal,
                                               const std::string& profile) const;
-  /// The certificate of (system, terminal), or nullptr.
-  [[nodiscard]] const CertificateRecord* certificate(const std::string& system,
-                                                     const std::string& terminal) const;
 };
 
 class ReportContext {
  public:
-  ReportContext(std::string dir, const ReportOptions& options);
+  /// Notes what `inputs` lack (an absent optional file, a suite copy that does not parse).
+  ReportContext(std::string dir, const ReportOptions& options, ReportInputs inputs);
 
   std::filesystem::path dir;
   const ReportOptions& options;
-  ReportInputs in;
+  ReportData in;
   Order terminal_order{{}};
   std::vector<PlotResult> plots;
   std::vector<std::string> notes;
@@ -85,8 +75,5 @@ class ReportContext {
  private:
   Gnuplot gnuplot_;
 };
-
-/// Reads every input of DIR into c.in, noting what is missing.
-void load_report_inputs(ReportContext& c);
 
 }  // namespace tcbench::detail

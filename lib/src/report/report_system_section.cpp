@@ -208,7 +208,7 @@ std::string horizon_match_table(const HorizonMatch& m) {
 // the reference from every initial state.
 std::string searched_match_table(const ReportContext& c, const std::string& system,
                                  const HorizonMatchSpec& spec, const std::vector<Group>& groups) {
-  const auto summaries = summarize_horizons(c.in.horizon_records,
+  const auto summaries = summarize_horizons(c.in.horizon_rows(),
                                             fmt::format("matches {} at N = {}", spec.terminal, spec.horizon));
   MarkdownTable table(
       {{"terminal"}, {"smallest N (search)", Align::kRight}, {"closed loops", Align::kRight}});

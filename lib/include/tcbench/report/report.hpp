@@ -1,10 +1,11 @@
 #pragma once
 /// \file report/report.hpp
-/// The Markdown report of a sweep, rebuilt from the files of its output directory alone (so that
+/// The Markdown report of a sweep, made from what its output directory holds alone (so that
 /// `tcbench merge` can rebuild it from merged shards): DIR/results.csv (required),
 /// certificates.csv, horizons.csv, suite.toml, environment.json, trajectories/<scenario_id>.csv and
-/// curves/*.csv (all optional). Writes DIR/report.md and DIR/plots/*.{dat,gp,svg}. The sections
-/// and plots are described in docs/report.md.
+/// curves/*.csv (all optional). The tables come as ReportInputs (report/report_inputs.hpp): handed
+/// over by the sweep that wrote them, or read from DIR. Writes DIR/report.md and
+/// DIR/plots/*.{dat,gp,svg}. The sections and plots are described in docs/report.md.
 ///
 /// Deterministic: the report depends on the contents of those files only, not on the row order of
 /// the CSV files (systems and terminals follow suite.toml, then name order; rows are sorted), nor on
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "tcbench/report/plots.hpp"
+#include "tcbench/report/report_inputs.hpp"
 
 namespace tcbench {
 
@@ -52,7 +54,13 @@ struct ReportResult {
   std::vector<std::string> notes;
 };
 
-/// Reads DIR, writes DIR/report.md (replacing it) and the plots. See the file comment for errors.
+/// Reads DIR (read_report_inputs), writes DIR/report.md (replacing it) and the plots. See the file
+/// comment for errors.
 ReportResult write_report(const std::string& dir, const ReportOptions& options = {});
+
+/// The same report from inputs already in memory (a sweep's SweepSummary::report) instead of DIR's
+/// tables: DIR is where report.md and the plots go, and where the trajectory and curve files are read.
+/// Given the inputs read_report_inputs(DIR) would read, it writes the same report.
+ReportResult write_report(const std::string& dir, ReportInputs inputs, const ReportOptions& options = {});
 
 }  // namespace tcbench
