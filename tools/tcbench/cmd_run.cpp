@@ -228,7 +228,7 @@ int run_suite(const RunArgs& a) {
   }
 
   const ReportResult report = saving_rows_on_failure(
-      o.out_dir, resume_hint, [&] { return write_report(o.out_dir, ReportOptions{}); });
+      o.out_dir, resume_hint, [&] { return write_report(o.out_dir, s.report, ReportOptions{}); });
   return finish(s, report, a.quiet, o.out_dir, resume_hint);
 }
 

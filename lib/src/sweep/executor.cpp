@@ -79,7 +79,7 @@ void Executor::record(const Scenario& s, const ResultRecord& r) {
   if (r.status == ScenarioStatus::kError) ++counts_.errors;
   if (r.status == ScenarioStatus::kCrashed) ++counts_.crashed;
   if (r.converged) ++counts_.converged;
-  c_.results->append(result_fields(r, c_.max_nx));
+  c_.results->append(r, c_.max_nx);
   store_.store(s.id, outcome_of(r));
   const std::size_t n = ++counts_.finished;
   if (c_.observer) c_.observer->on_scenario_done(n, std::string(to_string(r.status)));

@@ -25,22 +25,24 @@ bool RunRows::contains(const ResultRecord& row) const {
          scenario_at(*it->second, row.horizon).id == row.scenario_id;
 }
 
-std::size_t remove_failed_rows(const std::string& path, const RunRows& run, std::vector<ResultRecord>& rows) {
+std::size_t remove_failed_rows(const std::string& path, const RunRows& run, std::vector<StoredRow>& rows) {
   std::set<std::string> failed;
-  for (const auto& r : rows) {
+  for (const auto& row : rows) {
+    const ResultRecord& r = row.record;
     if (!has_result(r.status) && run.contains(r)) failed.insert(r.scenario_id);
   }
   if (failed.empty()) return 0;
   remove_rows(path, failed);
-  std::erase_if(rows, [&](const ResultRecord& r) { return failed.contains(r.scenario_id); });
+  std::erase_if(rows, [&](const StoredRow& r) { return failed.contains(r.record.scenario_id); });
   return failed.size();
 }
 
-void count_result_rows(const std::vector<ResultRecord>& kept, const RunRows& run, SweepSummary& summary) {
+void count_result_rows(const std::vector<StoredRow>& kept, const RunRows& run, SweepSummary& summary) {
   summary.result_rows = summary.run;
   summary.error_rows = summary.errors;
   summary.crashed_rows = summary.crashed;
-  for (const auto& r : kept) {
+  for (const auto& row : kept) {
+    const ResultRecord& r = row.record;
     if (!run.contains(r)) continue;
     ++summary.result_rows;
     if (r.status == ScenarioStatus::kError) ++summary.error_rows;

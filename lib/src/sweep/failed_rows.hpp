@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "sweep/results_file.hpp"
 #include "tcbench/io/results_schema.hpp"
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/sweep/searches.hpp"
@@ -36,10 +37,10 @@ class RunRows {
 /// many. Called before anything runs: killed at any moment after, the run leaves a results.csv with
 /// every other row, and a removed row is one the next --resume runs. Nothing is written when there are
 /// none. Throws tcbench::IoError when `path` cannot be written (then it is untouched).
-std::size_t remove_failed_rows(const std::string& path, const RunRows& run, std::vector<ResultRecord>& rows);
+std::size_t remove_failed_rows(const std::string& path, const RunRows& run, std::vector<StoredRow>& rows);
 
 /// Adds the rows of `kept` (from an earlier run, still in results.csv) that `run` answers for to the
 /// summary's result_rows, error_rows and crashed_rows, beside the rows run now (run, errors, crashed).
-void count_result_rows(const std::vector<ResultRecord>& kept, const RunRows& run, SweepSummary& summary);
+void count_result_rows(const std::vector<StoredRow>& kept, const RunRows& run, SweepSummary& summary);
 
 }  // namespace tcbench::detail

@@ -160,11 +160,16 @@ void write_horizons_csv(const std::string& dir_name, const SuiteSpec* spec,
   if (std::filesystem::exists(dir / "certificates.csv")) {
     certificates = read_certificate_records(read_csv_file((dir / "certificates.csv").string()));
   }
-  const auto rows = spec != nullptr ? minimal_horizons(*spec, all, results, certificates)
-                                    : grid_minimal_horizons(results, certificates);
-  std::string text = csv_line(horizons_header());
-  for (const auto& h : rows) text += csv_line(horizon_fields(h));
-  write_file_text(dir / "horizons.csv", text);
+  (void)write_horizons_file(dir_name, spec != nullptr ? minimal_horizons(*spec, all, results, certificates)
+                                                      : grid_minimal_horizons(results, certificates));
+}
+
+std::vector<HorizonRecord> write_horizons_file(const std::string& dir,
+                                               const std::vector<HorizonRecord>& rows) {
+  const std::filesystem::path path = std::filesystem::path(dir) / "horizons.csv";
+  const CsvTable table = horizons_table(rows, path.string());
+  write_file_text(path, csv_text(table));
+  return read_horizon_records(table);
 }
 
 }  // namespace tcbench

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <filesystem>
 
+#include "io/stored_record.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/io/csv.hpp"
 #include "tcbench/io/file_text.hpp"
@@ -16,11 +17,14 @@
 namespace tcbench::detail {
 namespace fs = std::filesystem;
 
-ResultsFile::ResultsFile(const std::string& path, const std::vector<std::string>& header) {
+ResultsFile::ResultsFile(const std::string& path, const std::vector<std::string>& header,
+                         std::vector<StoredRow> kept)
+    : rows_(std::move(kept)) {
   const bool fresh = !fs::exists(path) || fs::file_size(path) == 0;
   file_ = std::fopen(path.c_str(), "a");
   if (file_ == nullptr) throw IoError(path, "cannot open for writing", errno);
   path_ = path;
+  header_ = header;
   if (fresh) append(header);
 }
 
@@ -29,8 +33,19 @@ ResultsFile::~ResultsFile() {
 }
 
 void ResultsFile::append(const std::vector<std::string>& fields) {
-  const std::string line = csv_line(fields);
   const std::lock_guard<std::mutex> lock(mutex_);
+  write_line(csv_line(fields));
+}
+
+void ResultsFile::append(const ResultRecord& row, int max_nx) {
+  std::vector<std::string> fields = result_fields(row, max_nx);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  write_line(csv_line(fields));
+  // As the file holds it, not read back: the record in memory is the one a reader of the file gets.
+  rows_.push_back({std::move(fields), stored_result(row, max_nx)});
+}
+
+void ResultsFile::write_line(const std::string& line) {
   // After a failed write stdio may still hold part of a row; another row behind it would be garbled.
   if (failed_ != 0) throw IoError(path_, "cannot write file", failed_);
   // On disk before the next scenario starts: a crash or kill loses at most the rows in flight. Every
@@ -39,6 +54,24 @@ void ResultsFile::append(const std::vector<std::string>& fields) {
     failed_ = errno;
     throw IoError(path_, "cannot write file", failed_);
   }
+}
+
+std::vector<ResultRecord> ResultsFile::records() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<ResultRecord> out;
+  out.reserve(rows_.size());
+  for (const auto& r : rows_) out.push_back(r.record);
+  return out;
+}
+
+void ResultsFile::sort(const RowOrder& order) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::stable_sort(rows_.begin(), rows_.end(), [&](const StoredRow& a, const StoredRow& b) {
+    return order.rank(a.record) < order.rank(b.record);
+  });
+  std::string text = csv_line(header_);
+  for (const auto& r : rows_) text += csv_line(r.fields);
+  replace_file_text(path_, text);
 }
 
 namespace {
@@ -63,8 +96,8 @@ void check_rows(const CsvTable& t, const std::vector<ResultRecord>& rows, const 
 
 }  // namespace
 
-std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vector<std::string>& header,
-                                         const RowOrder& order, std::size_t& dropped_partial_rows) {
+std::vector<StoredRow> resumable_rows(const std::string& path, const std::vector<std::string>& header,
+                                      const RowOrder& order, std::size_t& dropped_partial_rows) {
   if (!fs::exists(path)) return {};
   const auto text = read_file_text(path);
   if (!text) throw Error(fmt::format("{}: cannot read file", path));
@@ -83,12 +116,14 @@ std::vector<ResultRecord> resumable_rows(const std::string& path, const std::vec
                     "tcbench version?); choose another --out",
                     path));
   }
-  std::vector<ResultRecord> rows = read_result_records(t);
-  check_rows(t, rows, order);
+  std::vector<ResultRecord> records = read_result_records(t);
+  check_rows(t, records, order);
   if (keep < text->size()) {
     dropped_partial_rows = 1;
     fs::resize_file(path, keep);
   }
+  std::vector<StoredRow> rows;
+  for (std::size_t r = 0; r < records.size(); ++r) rows.push_back({t.rows[r], std::move(records[r])});
   return rows;
 }
 
@@ -120,18 +155,6 @@ void remove_rows(const std::string& path, const std::set<std::string>& ids) {
     if (!ids.contains(t.rows[r][id])) kept.append(*text, row_start(r), row_start(r + 1) - row_start(r));
   }
   replace_file_text(path, kept);
-}
-
-void sort_results(const std::string& path, const RowOrder& order) {
-  CsvTable t = read_csv_file(path);
-  const std::vector<ResultRecord> rows = read_result_records(t);
-  std::vector<std::size_t> index(rows.size());
-  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
-  std::stable_sort(index.begin(), index.end(),
-                   [&](std::size_t a, std::size_t b) { return order.rank(rows[a]) < order.rank(rows[b]); });
-  std::string text = csv_line(t.header);
-  for (const std::size_t i : index) text += csv_line(t.rows[i]);
-  replace_file_text(path, text);
 }
 
 }  // namespace tcbench::detail

@@ -9,9 +9,10 @@
 
 namespace tcbench::detail {
 
-void write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
-                      const std::vector<Scenario>& all, const std::vector<SearchGroup>& searches,
-                      const SweepOptions& options, const KnownOutcomes& known, std::string_view state) {
+ShardRecord write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
+                             const std::vector<Scenario>& all, const std::vector<SearchGroup>& searches,
+                             const SweepOptions& options, const KnownOutcomes& known,
+                             std::string_view state) {
   ShardRecord r;
   r.tcbench_version = std::string(kVersion);
   const ProgramInfo program = program_info();
@@ -27,6 +28,7 @@ void write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
   r.suite_scenarios = all.size();
   r.suite_search_groups = searches.size();
   write_shard_record(dir.string(), r);
+  return r;
 }
 
 void check_resumable_record(const std::filesystem::path& dir) {

@@ -9,15 +9,16 @@
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/searches.hpp"
+#include "tcbench/sweep/shard_record.hpp"
 #include "tcbench/sweep/sweeper.hpp"
 
 namespace tcbench::detail {
 
 /// Writes DIR/shard.json for the shard of `options`; `known` are the closed loops with a row in
-/// results.csv, `state` "running", "interrupted" or "complete".
-void write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
-                      const std::vector<Scenario>& all, const std::vector<SearchGroup>& searches,
-                      const SweepOptions& options, const KnownOutcomes& known, std::string_view state);
+/// results.csv, `state` "running", "interrupted" or "complete"; returns the record written.
+ShardRecord write_run_record(const std::filesystem::path& dir, const SuiteSpec& spec,
+                             const std::vector<Scenario>& all, const std::vector<SearchGroup>& searches,
+                             const SweepOptions& options, const KnownOutcomes& known, std::string_view state);
 
 /// --resume: throws tcbench::Error with one line when DIR/shard.json says that another program, another
 /// version of it (tcbench/program.hpp) or another tcbench wrote DIR, whose rows would then mix with this

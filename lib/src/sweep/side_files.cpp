@@ -12,10 +12,13 @@
 namespace tcbench::detail {
 namespace fs = std::filesystem;
 
-void write_certificates_csv(const fs::path& path, const Trainings& trainings) {
+std::vector<CertificateRecord> write_certificates_csv(const fs::path& path, const Trainings& trainings) {
   std::vector<CertificateRecord> records;
   for (const auto& t : trainings.list) records.push_back(certificate_record(t));
-  write_file_text(path, certificates_text(records));
+  const CsvTable table = certificates_table(records, path.string());
+  write_file_text(path, csv_text(table));
+  // As the file holds them: every record with every constant column, the ones it lacks missing.
+  return read_certificate_records(table);
 }
 
 namespace {
@@ -64,11 +67,10 @@ void write_terminal_files(const fs::path& dir, const SuiteSpec& spec) {
   }
 }
 
-void write_quadratic_parts(const fs::path& path, const Trainings& trainings, int max_nx,
-                           const std::vector<Problem>& problems, const SuiteSpec& spec) {
-  std::vector<std::string> header{"system", "terminal", "strategy", "row"};
-  for (int j = 0; j < max_nx; ++j) header.push_back(fmt::format("p{}", j + 1));
-  std::string text = csv_line(header);
+CsvTable write_quadratic_parts(const fs::path& path, const Trainings& trainings, int max_nx,
+                               const std::vector<Problem>& problems, const SuiteSpec& spec) {
+  CsvTable table{path.string(), {"system", "terminal", "strategy", "row"}, {}, {}};
+  for (int j = 0; j < max_nx; ++j) table.header.push_back(fmt::format("p{}", j + 1));
   for (const auto& t : trainings.list) {
     if (!t.trained) continue;
     int nx = 0;
@@ -81,10 +83,11 @@ void write_quadratic_parts(const fs::path& path, const Trainings& trainings, int
       std::vector<std::string> row{t.system_label, t.terminal_label, t.strategy, std::to_string(i + 1)};
       for (int j = 0; j < max_nx; ++j)
         row.push_back(j < nx ? format_number_or_empty(0.5 * H(i, j)) : std::string());
-      text += csv_line(row);
+      table.rows.push_back(std::move(row));
     }
   }
-  write_file_text(path, text);
+  write_file_text(path, csv_text(table));
+  return table;
 }
 
 }  // namespace tcbench::detail

@@ -146,14 +146,24 @@ std::vector<std::string> profile_backends(const SuiteSpec& spec) {
   return out;
 }
 
-// Side files: always rewritten from the full state, so that a resumed run ends up complete.
-void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
-                      const SweepSummary& summary) {
-  detail::write_certificates_csv(c.dir / "certificates.csv", trainings);
+// Side files: always rewritten from the full state, so that a resumed run ends up complete. Returns
+// what of them the report reads, as the files hold it.
+ReportInputs write_side_files(const SweepContext& c, const detail::Trainings& trainings,
+                              const SweepSummary& summary) {
+  ReportInputs in;
+  in.certificates = detail::write_certificates_csv(c.dir / "certificates.csv", trainings);
   detail::write_curves(c.dir, c.spec, trainings);
-  detail::write_quadratic_parts(c.dir / "quadratic_parts.csv", trainings, c.max_nx, c.problems, c.spec);
-  if (!c.options.suite_text.empty()) write_file_text(c.dir / "suite.toml", c.options.suite_text);
-  if (!c.spec.report.notes_text.empty()) write_file_text(c.dir / "notes.md", c.spec.report.notes_text);
+  in.quadratic_parts =
+      detail::write_quadratic_parts(c.dir / "quadratic_parts.csv", trainings, c.max_nx, c.problems, c.spec);
+  if (!c.options.suite_text.empty()) {
+    write_file_text(c.dir / "suite.toml", c.options.suite_text);
+    in.suite_text = c.options.suite_text;
+    in.suite = c.spec;  // as run: what the report takes of it (names, labels, [report]) the copy says too
+  }
+  if (!c.spec.report.notes_text.empty()) {
+    write_file_text(c.dir / "notes.md", c.spec.report.notes_text);
+    in.notes_text = c.spec.report.notes_text;
+  }
   detail::write_terminal_files(c.dir, c.spec);
   Environment env = collect_environment(summary.threads, summary.timing_mode,
                                         EnvironmentOptions{c.options.source_dir, c.options.build_type});
@@ -162,11 +172,22 @@ void write_side_files(const SweepContext& c, const detail::Trainings& trainings,
   env.jobs_chosen_by = summary.jobs_chosen_by;
   env.cpu_limits = summary.cpu_limits;
   write_environment_file((c.dir / "environment.json").string(), env);
+  in.environment = std::move(env);
+  return in;
 }
 
-KnownOutcomes known_outcomes(const std::vector<ResultRecord>& rows) {
+// The rows, in results.csv's order, and horizons.csv made from them and the certificates: both from
+// memory, as the files hold them.
+void add_result_tables(const SweepContext& c, const std::vector<Scenario>& all, ReportInputs& in) {
+  in.results = c.results->records();
+  in.horizon_records = write_horizons_file(
+      c.dir.string(),
+      minimal_horizons(c.spec, all, in.results, in.certificates.value_or(std::vector<CertificateRecord>{})));
+}
+
+KnownOutcomes known_outcomes(const std::vector<detail::StoredRow>& rows) {
   KnownOutcomes known;
-  for (const auto& r : rows) known[r.scenario_id] = outcome_of(r);
+  for (const auto& r : rows) known[r.record.scenario_id] = outcome_of(r.record);
   return known;
 }
 
@@ -194,16 +215,16 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   const std::vector<const SearchGroup*> my_searches = plan.searches(options.shard_index);
   const detail::RowOrder order(all, !searches.empty());
   summary.in_shard = shard.size();
-  std::vector<ResultRecord> done_rows = options.resume
-                                            ? detail::resumable_rows(results_path, results_header(c.max_nx),
-                                                                     order, summary.dropped_partial_rows)
-                                            : std::vector<ResultRecord>{};
+  std::vector<detail::StoredRow> done_rows =
+      options.resume ? detail::resumable_rows(results_path, results_header(c.max_nx), order,
+                                              summary.dropped_partial_rows)
+                     : std::vector<detail::StoredRow>{};
   const detail::RunRows run_rows(shard, my_searches);
   // Before results.csv is opened for appending: the file it appends to is the one without them.
   if (options.resume && options.rerun_failed)
     summary.rerun = detail::remove_failed_rows(results_path, run_rows, done_rows);
   // Opened before the (possibly long) training, so that an unwritable DIR fails at once.
-  c.results = std::make_unique<detail::ResultsFile>(results_path, results_header(c.max_nx));
+  c.results = std::make_unique<detail::ResultsFile>(results_path, results_header(c.max_nx), done_rows);
   out_dir.keep();
   summary.lock = out_dir.lock();
   std::error_code ec;
@@ -257,13 +278,13 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo.size());
   detail::count_result_rows(done_rows, run_rows, summary);
 
-  write_side_files(c, trainings, summary);
-  if (!summary.interrupted) detail::sort_results(results_path, order);
-  write_horizons_csv(c.dir.string(), &spec, all);
+  summary.report = write_side_files(c, trainings, summary);
+  if (!summary.interrupted) c.results->sort(order);
+  add_result_tables(c, all, summary.report);
   // Last, so that "complete" means every file of the shard is written.
   const bool ended = !summary.interrupted && summary.stopped_because.empty();
-  detail::write_run_record(c.dir, spec, all, searches, options, store.snapshot(),
-                           ended ? "complete" : "interrupted");
+  summary.report.shard = detail::write_run_record(c.dir, spec, all, searches, options, store.snapshot(),
+                                                  ended ? "complete" : "interrupted");
   summary.wall_s = watch.wall_s();
   return summary;
 }

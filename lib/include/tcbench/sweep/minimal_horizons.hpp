@@ -1,8 +1,9 @@
 #pragma once
 /// \file sweep/minimal_horizons.hpp
 /// The empirical minimal horizons of a sweep, per system, terminal, solver profile and initial state,
-/// set against the theoretical ones: horizons.csv (docs/metrics.md), computed from results.csv and
-/// certificates.csv alone, so that a resumed run and merged shards get the table one run would.
+/// set against the theoretical ones: horizons.csv (docs/metrics.md), computed from results.csv's rows and
+/// certificates.csv's alone (a sweep hands them over in memory, a merge reads them), so that a resumed
+/// run and merged shards get the table one run would.
 ///
 /// With [studies] min_horizon the rows are the searches' results (sweep/searches.hpp), replayed from
 /// the closed loops in results.csv; without it, they are read off the grid: the smallest tested N
@@ -26,8 +27,14 @@ std::vector<HorizonRecord> minimal_horizons(const SuiteSpec& spec, const std::ve
                                             const std::vector<ResultRecord>& results,
                                             const std::vector<CertificateRecord>& certificates);
 
-/// Reads DIR/results.csv and, when present, DIR/certificates.csv; writes DIR/horizons.csv. Without a
-/// suite (`spec` null) the grid method applies.
+/// Writes DIR/horizons.csv with `rows` (replacing it); returns the rows as the file holds them (what
+/// read_horizon_records gives back), for a report made without reading the file.
+std::vector<HorizonRecord> write_horizons_file(const std::string& dir,
+                                               const std::vector<HorizonRecord>& rows);
+
+/// Reads DIR/results.csv and, when present, DIR/certificates.csv; writes DIR/horizons.csv: for a
+/// directory whose tables are the input (merged shards). Without a suite (`spec` null) the grid method
+/// applies.
 void write_horizons_csv(const std::string& dir, const SuiteSpec* spec, const std::vector<Scenario>& all);
 
 }  // namespace tcbench

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "tcbench/io/directory_lock.hpp"
+#include "tcbench/report/report_inputs.hpp"
 #include "tcbench/suite/scenario.hpp"
 #include "tcbench/suite/suite.hpp"
 #include "tcbench/sweep/minimal_horizons.hpp"
@@ -117,6 +118,10 @@ struct SweepSummary {
   /// DIR stays locked against other tcbench processes while this summary (or a copy) lives, so that
   /// the caller writes the report under the same lock.
   std::shared_ptr<const DirectoryLock> lock;
+  /// What the report is made from, handed over in memory as DIR's files hold it (results.csv in its
+  /// final order, horizons.csv, certificates.csv, ...): write_report(DIR, report) writes the report
+  /// write_report(DIR) would, without reading the tables back.
+  ReportInputs report;
 };
 
 /// Throws DirectoryInUse when another process holds DIR (tcbench/io/directory_lock.hpp), IoError when
