@@ -22,11 +22,9 @@
 #include "tcbench/error.hpp"
 #include "tcbench/terminal/option_reader.hpp"
 #include "tcbench/terminal/strategy.hpp"
+#include "tcbench/value_check.hpp"
 
 namespace tcbench {
-
-/// What is wrong with an option ("must be >= 2, got 1"), nullopt when nothing is.
-using Complaint = std::optional<std::string>;
 
 /// How a complaint about key KEY follows "strategy 'NAME': ".
 enum class OptionMessageStyle {
@@ -46,31 +44,6 @@ struct OptionSpec {
   /// Checks the stored value (empty: always valid).
   std::function<Complaint(const O& options)> check;
 };
-
-/// A check of one stored value.
-template <class T>
-using ValueCheck = std::function<Complaint(const T& value)>;
-
-inline ValueCheck<int> at_least(int min) {
-  return [min](const int& v) -> Complaint {
-    if (v >= min) return std::nullopt;
-    return fmt::format("must be >= {}, got {}", min, v);
-  };
-}
-
-inline ValueCheck<double> positive() {
-  return [](const double& v) -> Complaint {
-    if (v > 0.0 && std::isfinite(v)) return std::nullopt;
-    return fmt::format("must be positive, got {}", v);
-  };
-}
-
-inline ValueCheck<double> inside_unit_interval() {
-  return [](const double& v) -> Complaint {
-    if (v > 0.0 && v < 1.0) return std::nullopt;
-    return fmt::format("must lie in (0, 1), got {}", v);
-  };
-}
 
 /// A key whose text is read by `parse` (a member function of OptionReader, or any function of the
 /// reader and the key) into `field`, which `check` validates.
