@@ -370,29 +370,6 @@ std::optional<std::string> option_value_problem(const Ipopt::RegisteredOption& o
   return fmt::format("Ipopt option '{}' has a type tcbench does not know", name);
 }
 
-// The first field of `s` that only the Ipopt back end uses and that is set away from its default (the
-// Riccati back end would ignore it silently), named first as validate() names fields.
-std::optional<std::string> ipopt_only_field(const SolverSettings& s) {
-  const SolverSettings d;
-  const auto unused = [](std::string_view field, std::string_view what) {
-    return fmt::format("{} ({}) has no effect with backend 'riccati' (remove it, or use backend 'ipopt')",
-                       field, what);
-  };
-  if (s.mu_strategy != "monotone") {
-    return fmt::format(
-        "mu_strategy must be 'monotone' with backend 'riccati' (its barrier update is "
-        "monotone), got '{}'",
-        s.mu_strategy);
-  }
-  if (s.print_level != d.print_level) return unused("print_level", "Ipopt's console output");
-  if (s.reuse_structure != d.reuse_structure) return unused("reuse_structure", "an Ipopt setting");
-  if (s.min_refinement_steps != d.min_refinement_steps)
-    return unused("min_refinement_steps", "an Ipopt setting");
-  if (s.mumps_scaling != d.mumps_scaling) return unused("mumps_scaling", "a MUMPS setting");
-  if (!s.ipopt_options.empty()) return unused("ipopt", "Ipopt options");
-  return std::nullopt;
-}
-
 }  // namespace
 
 std::optional<std::string> ipopt_option_problem(const std::string& name, const std::string& value) {
@@ -413,35 +390,6 @@ std::optional<std::string> ipopt_option_problem(const std::string& name, const s
     return fmt::format("unknown Ipopt option '{}' (see Ipopt's list of options)", name);
   }
   return option_value_problem(*option, name, value);
-}
-
-std::optional<std::string> SolverSettings::validate() const {
-  if (!(tol > 0.0) || !std::isfinite(tol)) return fmt::format("tol must be positive, got {}", tol);
-  if (!(acceptable_tol >= tol) || !std::isfinite(acceptable_tol)) {
-    return fmt::format("acceptable_tol must be >= tol, got {}", acceptable_tol);
-  }
-  if (max_iter < 1) return fmt::format("max_iter must be >= 1, got {}", max_iter);
-  if (!(max_cpu_time > 0.0)) return fmt::format("max_cpu_time must be positive, got {}", max_cpu_time);
-  if (mu_strategy != "monotone" && mu_strategy != "adaptive") {
-    return fmt::format("mu_strategy must be 'monotone' or 'adaptive', got '{}'", mu_strategy);
-  }
-  if (print_level < 0 || print_level > 12)
-    return fmt::format("print_level must be in 0..12, got {}", print_level);
-  if (!(warm_start_mu_init > 0.0))
-    return fmt::format("warm_start_mu_init must be positive, got {}", warm_start_mu_init);
-  if (min_refinement_steps < 0)
-    return fmt::format("min_refinement_steps must be >= 0, got {}", min_refinement_steps);
-  if (!(warm_start_bound_push > 0.0)) {
-    return fmt::format("warm_start_bound_push must be positive, got {}", warm_start_bound_push);
-  }
-  for (const auto& [name, value] : ipopt_options) {
-    if (auto problem = ipopt_option_problem(name, value)) return "ipopt: " + *problem;
-  }
-  if (!parse_ocp_backend(to_string(backend))) {
-    return fmt::format("backend must be one of the OcpBackend values, got {}", static_cast<int>(backend));
-  }
-  if (backend == OcpBackend::kRiccati) return ipopt_only_field(*this);
-  return std::nullopt;
 }
 
 struct IpoptOcpSolver::Impl {
