@@ -5,95 +5,97 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <type_traits>
+#include <variant>
 
 #include "suite/canonical.hpp"
-#include "tcbench/ocp/ipopt_solver.hpp"
+#include "tcbench/ocp/solver_setting_fields.hpp"
 
 namespace tcbench::detail {
 namespace {
 
-[[nodiscard]] OcpBackend parse_backend(const TomlReader& r, const toml::node& n, const std::string& path) {
-  const Names names(kOcpBackendNames.names.begin(), kOcpBackendNames.names.end());
-  return *parse_ocp_backend(r.expect_choice(n, path, names));
+// An option map's entries ([solver.NAME.ipopt]) as text, each checked by the field's entry check.
+void parse_option_map(const TomlReader& r, const toml::node& n, const std::string& path,
+                      const std::string& name, const SolverSettingField& field, OptionMap& out) {
+  const toml::table& table = r.expect_table(n, path);
+  for (auto&& [key, value] : table) {
+    const std::string k(key.str());
+    const std::string vpath = child(path, k);
+    if (const auto* str = value.as_string()) {
+      out[k] = str->get();
+    } else if (const auto* i = value.as_integer()) {
+      out[k] = fmt::format("{}", i->get());
+    } else if (value.is_floating_point()) {
+      out[k] = float_text(r.expect_number(value, vpath));
+    } else if (const auto* b = value.as_boolean()) {
+      out[k] = b->get() ? "yes" : "no";
+    } else {
+      r.fail(r.at(value),
+             fmt::format("'{}' must be a string, number or boolean, got {}", vpath, type_name(value)));
+    }
+    if (auto problem = field.entry_check(k, out[k])) {
+      r.fail(r.at(value), fmt::format("solver profile '{}': {}", name, *problem));
+    }
+  }
 }
 
-// Keys that configure only Ipopt and MUMPS are an error in a profile of another back end even at their
-// default values, since they would do nothing. (mu_strategy = "monotone" is what that back end does;
-// "adaptive" is refused by SolverSettings::validate.)
-void check_no_ipopt_keys(const TomlReader& r, const toml::table& t, const std::string& name,
-                         OcpBackend backend) {
-  for (const char* key :
-       {"print_level", "reuse_structure", "min_refinement_steps", "mumps_scaling", "ipopt"}) {
-    if (const auto* n = t.get(key)) {
+// The key `field` of profile `name` into `s`, read as the type of the field's member.
+void parse_setting(const TomlReader& r, const toml::node& n, const std::string& path, const std::string& name,
+                   const SolverSettingField& field, SolverSettings& s) {
+  const Names choices(field.choices.begin(), field.choices.end());
+  std::visit(
+      [&](auto member) {
+        auto& value = s.*member;
+        using T = std::remove_reference_t<decltype(value)>;
+        if constexpr (std::is_same_v<T, OcpBackend>) {
+          value = *parse_ocp_backend(r.expect_choice(n, path, choices));
+        } else if constexpr (std::is_same_v<T, double>) {
+          value = r.expect_number(n, path);
+        } else if constexpr (std::is_same_v<T, int>) {
+          value = r.expect_int(n, path);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          value = r.expect_bool(n, path);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          value = choices.empty() ? r.expect_string(n, path) : r.expect_choice(n, path, choices);
+        } else {
+          parse_option_map(r, n, path, name, field, value);
+        }
+      },
+      field.member);
+}
+
+// Keys that the profile's back end does not use (those that configure only Ipopt and MUMPS) are an
+// error even at their default values, since they would do nothing. (mu_strategy = "monotone" is what
+// the Riccati back end does; "adaptive" is refused by SolverSettings::validate.)
+void check_no_unused_keys(const TomlReader& r, const toml::table& t, const std::string& name,
+                          OcpBackend backend) {
+  for (const SolverSettingField& field : solver_setting_fields().fields) {
+    if (field.back_ends.uses(backend)) continue;
+    if (const auto* n = t.get(field.key)) {
       r.fail(r.at(*n),
              fmt::format("solver profile '{}': '{}' configures the Ipopt back end only; this profile "
                          "has backend = \"{}\" (remove the key, or use backend = \"ipopt\")",
-                         name, key, to_string(backend)));
+                         name, field.key, to_string(backend)));
     }
   }
 }
 
 [[nodiscard]] SolverProfile parse_profile(const TomlReader& r, const toml::table& t, const std::string& name,
                                           const std::string& path) {
-  r.check_keys(t, path,
-               {"backend", "tol", "acceptable_tol", "max_iter", "max_cpu_time", "mu_strategy", "print_level",
-                "warm_start_mu_init", "warm_start_bound_push", "reuse_structure", "min_refinement_steps",
-                "mumps_scaling", "ipopt"});
+  const auto& fields = solver_setting_fields().fields;
+  Names keys;
+  for (const SolverSettingField& field : fields) keys.push_back(field.key);
+  r.check_keys(t, path, keys);
   SolverProfile p{name, SolverSettings{}, r.at(t)};
-  SolverSettings& s = p.settings;
-  if (const auto* n = t.get("backend")) s.backend = parse_backend(r, *n, child(path, "backend"));
-  if (const auto* n = t.get("tol")) s.tol = r.expect_number(*n, child(path, "tol"));
-  if (const auto* n = t.get("acceptable_tol"))
-    s.acceptable_tol = r.expect_number(*n, child(path, "acceptable_tol"));
-  if (const auto* n = t.get("max_iter")) s.max_iter = r.expect_int(*n, child(path, "max_iter"));
-  if (const auto* n = t.get("max_cpu_time"))
-    s.max_cpu_time = r.expect_number(*n, child(path, "max_cpu_time"));
-  if (const auto* n = t.get("mu_strategy")) {
-    s.mu_strategy = r.expect_choice(*n, child(path, "mu_strategy"), {"monotone", "adaptive"});
+  for (const SolverSettingField& field : fields) {
+    if (const auto* n = t.get(field.key))
+      parse_setting(r, *n, child(path, field.key), name, field, p.settings);
   }
-  if (const auto* n = t.get("print_level")) s.print_level = r.expect_int(*n, child(path, "print_level"));
-  if (const auto* n = t.get("warm_start_mu_init")) {
-    s.warm_start_mu_init = r.expect_number(*n, child(path, "warm_start_mu_init"));
-  }
-  if (const auto* n = t.get("warm_start_bound_push")) {
-    s.warm_start_bound_push = r.expect_number(*n, child(path, "warm_start_bound_push"));
-  }
-  if (const auto* n = t.get("reuse_structure"))
-    s.reuse_structure = r.expect_bool(*n, child(path, "reuse_structure"));
-  if (const auto* n = t.get("min_refinement_steps")) {
-    s.min_refinement_steps = r.expect_int(*n, child(path, "min_refinement_steps"));
-  }
-  if (const auto* n = t.get("mumps_scaling"))
-    s.mumps_scaling = r.expect_bool(*n, child(path, "mumps_scaling"));
-  if (const auto* n = t.get("ipopt")) {
-    const std::string ipath = child(path, "ipopt");
-    const toml::table& ip = r.expect_table(*n, ipath);
-    for (auto&& [key, value] : ip) {
-      const std::string k(key.str());
-      const std::string vpath = child(ipath, k);
-      if (const auto* str = value.as_string()) {
-        s.ipopt_options[k] = str->get();
-      } else if (const auto* i = value.as_integer()) {
-        s.ipopt_options[k] = fmt::format("{}", i->get());
-      } else if (value.is_floating_point()) {
-        s.ipopt_options[k] = float_text(r.expect_number(value, vpath));
-      } else if (const auto* b = value.as_boolean()) {
-        s.ipopt_options[k] = b->get() ? "yes" : "no";
-      } else {
-        r.fail(r.at(value),
-               fmt::format("'{}' must be a string, number or boolean, got {}", vpath, type_name(value)));
-      }
-      if (auto problem = ipopt_option_problem(k, s.ipopt_options[k])) {
-        r.fail(r.at(value), fmt::format("solver profile '{}': {}", name, *problem));
-      }
-    }
-  }
-  if (s.backend != OcpBackend::kIpopt) check_no_ipopt_keys(r, t, name, s.backend);
-  if (auto msg = s.validate()) {
-    // SolverSettings::validate names the field first ("tol must be positive, ..."): point at it.
-    const std::string field = msg->substr(0, msg->find(' '));
-    const toml::node* n = t.get(field);
-    r.fail(n != nullptr ? r.at(*n) : r.at(t), fmt::format("solver profile '{}': {}", name, *msg));
+  check_no_unused_keys(r, t, name, p.settings.backend);
+  if (auto complaint = first_invalid_setting(p.settings)) {
+    const toml::node* n = t.get(complaint->field->key);
+    r.fail(n != nullptr ? r.at(*n) : r.at(t),
+           fmt::format("solver profile '{}': {}", name, complaint->message));
   }
   return p;
 }
