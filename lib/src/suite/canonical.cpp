@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <type_traits>
+#include <variant>
+
+#include "tcbench/ocp/solver_setting_fields.hpp"
+
 namespace tcbench::detail {
 
 std::string canonical_double(double value) {
@@ -66,23 +71,36 @@ std::string canonical_terminal(const std::string& name, const StrategyOptions& o
   return out;
 }
 
+namespace {
+
+// "solver.KEY=VALUE\n" (an option map: "solver.KEY.NAME=VALUE\n" per entry, in name order).
+template <class T>
+void append_setting(std::string& out, std::string_view key, const T& value) {
+  if constexpr (std::is_same_v<T, OcpBackend>) {
+    out += fmt::format("solver.{}={}\n", key, to_string(value));
+  } else if constexpr (std::is_same_v<T, double>) {
+    out += fmt::format("solver.{}={}\n", key, canonical_double(value));
+  } else if constexpr (std::is_same_v<T, int>) {
+    out += fmt::format("solver.{}={}\n", key, value);
+  } else if constexpr (std::is_same_v<T, bool>) {
+    out += fmt::format("solver.{}={}\n", key, value ? 1 : 0);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    out += fmt::format("solver.{}={}\n", key, escape(value, false));
+  } else {
+    for (const auto& [name, text] : value) {
+      out += fmt::format("solver.{}.{}={}\n", key, escape(name, true), escape(text, false));
+    }
+  }
+}
+
+}  // namespace
+
 std::string canonical_solver(const SolverSettings& s) {
   std::string out;
-  // Only a back end other than the default enters, so that the ids of every suite written before back
-  // ends could be chosen stay as they were.
-  if (s.backend != kDefaultOcpBackend) out += fmt::format("solver.backend={}\n", to_string(s.backend));
-  out += fmt::format("solver.tol={}\n", canonical_double(s.tol));
-  out += fmt::format("solver.acceptable_tol={}\n", canonical_double(s.acceptable_tol));
-  out += fmt::format("solver.max_iter={}\n", s.max_iter);
-  out += fmt::format("solver.max_cpu_time={}\n", canonical_double(s.max_cpu_time));
-  out += fmt::format("solver.mu_strategy={}\n", escape(s.mu_strategy, false));
-  out += fmt::format("solver.warm_start_mu_init={}\n", canonical_double(s.warm_start_mu_init));
-  out += fmt::format("solver.warm_start_bound_push={}\n", canonical_double(s.warm_start_bound_push));
-  out += fmt::format("solver.reuse_structure={}\n", s.reuse_structure ? 1 : 0);
-  out += fmt::format("solver.min_refinement_steps={}\n", s.min_refinement_steps);
-  out += fmt::format("solver.mumps_scaling={}\n", s.mumps_scaling ? 1 : 0);
-  for (const auto& [key, value] : s.ipopt_options) {
-    out += fmt::format("solver.ipopt.{}={}\n", escape(key, true), escape(value, false));
+  for (const SolverSettingField& field : solver_setting_fields().fields) {
+    if (field.in_id == InScenarioId::kNever) continue;
+    if (field.in_id == InScenarioId::kUnlessDefault && holds_default(field, s)) continue;
+    std::visit([&](auto member) { append_setting(out, field.key, s.*member); }, field.member);
   }
   return out;
 }

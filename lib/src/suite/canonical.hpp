@@ -28,7 +28,9 @@ std::string canonical_system(const std::string& name, const ParameterOverrides& 
 /// from a terminal file, then "terminal.cost=DIGEST" (TerminalFile::cost_digest).
 std::string canonical_terminal(const std::string& name, const StrategyOptions& options,
                                const TerminalFile* file = nullptr);
-/// Every SolverSettings field that can change a result (not print_level), Ipopt options in name order.
+/// "solver.KEY=VALUE\n" per SolverSettings field in declaration order (solver_setting_fields()), as
+/// its InScenarioId says (not print_level, the back end only when not the default), Ipopt options in
+/// name order.
 std::string canonical_solver(const SolverSettings& settings);
 
 }  // namespace tcbench::detail
