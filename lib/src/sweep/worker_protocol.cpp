@@ -4,9 +4,12 @@
 #include <sys/socket.h>
 
 #include <cerrno>
+#include <type_traits>
+#include <variant>
 
 #include "io/json_number.hpp"
 #include "tcbench/error.hpp"
+#include "tcbench/ocp/solver_setting_fields.hpp"
 #include "tcbench/terminal/cost_codec.hpp"
 #include "tcbench/terminal/strategy.hpp"
 
@@ -55,37 +58,45 @@ int code(Enum e) {
   return static_cast<int>(e);
 }
 
+// Each field under its key, as the type of its member (solver_setting_fields()).
 json solver_json(const SolverSettings& s) {
-  return {{"backend", code(s.backend)},
-          {"tol", number(s.tol)},
-          {"acceptable_tol", number(s.acceptable_tol)},
-          {"max_iter", s.max_iter},
-          {"max_cpu_time", number(s.max_cpu_time)},
-          {"mu_strategy", s.mu_strategy},
-          {"print_level", s.print_level},
-          {"warm_start_mu_init", number(s.warm_start_mu_init)},
-          {"warm_start_bound_push", number(s.warm_start_bound_push)},
-          {"reuse_structure", s.reuse_structure},
-          {"min_refinement_steps", s.min_refinement_steps},
-          {"mumps_scaling", s.mumps_scaling},
-          {"ipopt_options", s.ipopt_options}};
+  json out = json::object();
+  for (const SolverSettingField& field : solver_setting_fields().fields) {
+    std::visit(
+        [&](auto member) {
+          const auto& value = s.*member;
+          using T = std::remove_cvref_t<decltype(value)>;
+          if constexpr (std::is_same_v<T, OcpBackend>) {
+            out[field.key] = code(value);
+          } else if constexpr (std::is_same_v<T, double>) {
+            out[field.key] = number(value);
+          } else {
+            out[field.key] = value;
+          }
+        },
+        field.member);
+  }
+  return out;
 }
 
 SolverSettings solver_from_json(const json& j) {
   SolverSettings s;
-  s.backend = static_cast<OcpBackend>(j.at("backend").get<int>());
-  s.tol = number_from(j.at("tol"));
-  s.acceptable_tol = number_from(j.at("acceptable_tol"));
-  s.max_iter = j.at("max_iter").get<int>();
-  s.max_cpu_time = number_from(j.at("max_cpu_time"));
-  s.mu_strategy = j.at("mu_strategy").get<std::string>();
-  s.print_level = j.at("print_level").get<int>();
-  s.warm_start_mu_init = number_from(j.at("warm_start_mu_init"));
-  s.warm_start_bound_push = number_from(j.at("warm_start_bound_push"));
-  s.reuse_structure = j.at("reuse_structure").get<bool>();
-  s.min_refinement_steps = j.at("min_refinement_steps").get<int>();
-  s.mumps_scaling = j.at("mumps_scaling").get<bool>();
-  s.ipopt_options = j.at("ipopt_options").get<std::map<std::string, std::string>>();
+  for (const SolverSettingField& field : solver_setting_fields().fields) {
+    std::visit(
+        [&](auto member) {
+          auto& value = s.*member;
+          using T = std::remove_cvref_t<decltype(value)>;
+          const json& text = j.at(field.key);
+          if constexpr (std::is_same_v<T, OcpBackend>) {
+            value = static_cast<OcpBackend>(text.get<int>());
+          } else if constexpr (std::is_same_v<T, double>) {
+            value = number_from(text);
+          } else {
+            value = text.get<T>();
+          }
+        },
+        field.member);
+  }
   return s;
 }
 
