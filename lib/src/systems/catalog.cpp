@@ -8,6 +8,7 @@
 
 #include "named_registry.hpp"
 #include "systems/models.hpp"
+#include "systems/orbital_parameters.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/spelling.hpp"
 
@@ -48,18 +49,11 @@ std::vector<ParameterInfo> sampling(std::string period_name, double period, std:
           positive_integer("substeps", substeps, "RK4 sub-steps per sample")};
 }
 
-// The orbital model and its linearisation share their parameters.
-std::vector<ParameterInfo> orbital_parameters() {
-  return parameters(positive("dt", 0.05, "Euler step"), positive("x_max", 0.5, "state box half-width"),
-                    positive("u_max", 2.0, "input box half-width"), positive("q", 50.0, "Q = q I"),
-                    positive("r", 1.0, "R = r I"));
-}
-
 std::vector<Entry> built_in_systems() {
   return {
       // The seed paper's benchmark (theory §1).
       {{"orbital", "orbital rendezvous of the seed paper (Euler, X=[-0.5,0.5]^4, U=[-2,2]^2, Q=50I, R=I)",
-        orbital_parameters()},
+        detail::orbital_parameter_infos()},
        detail::make_orbital},
       // Unstable at the origin, input-affine; the classic terminal-set example (theory §7.1).
       {{"chen-allgower",
@@ -93,7 +87,7 @@ std::vector<Entry> built_in_systems() {
         parameters(positive("bound", 100.0, "state and input box half-width"))},
        detail::make_double_integrator},
       {{"linear-orbital", "Clohessy-Wiltshire linearisation of the orbital model, Euler",
-        orbital_parameters()},
+        detail::orbital_parameter_infos()},
        detail::make_linear_orbital},
   };
 }

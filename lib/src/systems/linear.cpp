@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "systems/models.hpp"
+#include "systems/orbital_parameters.hpp"
 #include "tcbench/error.hpp"
 
 namespace tcbench {
@@ -71,18 +72,17 @@ Problem make_double_integrator(const ResolvedParameters& p) {
                  StageCost(Matrix::Identity(2, 2), Matrix::Identity(1, 1))};
 }
 
-Problem make_linear_orbital(const ResolvedParameters& p) {
+Problem make_linear_orbital(const ResolvedParameters& resolved) {
   // Clohessy-Wiltshire linearisation of the orbital model (theory §1), Euler-discretised.
-  const double dt = p.at("dt");
+  const OrbitalParameters p = orbital_parameters(resolved);
   Matrix Ac(4, 4);
   Ac << 0, 0, 1, 0, 0, 0, 0, 1, 3, 0, 0, 2, 0, 0, -2, 0;
   Matrix Bc = Matrix::Zero(4, 2);
   Bc(2, 0) = 1.0;
   Bc(3, 1) = 1.0;
-  const double x_max = p.at("x_max"), u_max = p.at("u_max");
-  return Problem{make_linear_system("linear-orbital", Matrix::Identity(4, 4) + dt * Ac, dt * Bc,
-                                    Box::uniform(4, -x_max, x_max), Box::uniform(2, -u_max, u_max)),
-                 StageCost(p.at("q") * Matrix::Identity(4, 4), p.at("r") * Matrix::Identity(2, 2))};
+  return Problem{make_linear_system("linear-orbital", Matrix::Identity(4, 4) + p.dt * Ac, p.dt * Bc,
+                                    Box::uniform(4, -p.x_max, p.x_max), Box::uniform(2, -p.u_max, p.u_max)),
+                 StageCost(p.q * Matrix::Identity(4, 4), p.r * Matrix::Identity(2, 2))};
 }
 
 }  // namespace detail

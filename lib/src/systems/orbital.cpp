@@ -1,5 +1,8 @@
 // Orbital rendezvous (seed paper, Sec. 4; theory §1): planar relative motion about a circular
 // orbit of radius 1 in normalised units, explicit Euler with step dt.
+#include "systems/orbital_parameters.hpp"
+
+#include <array>
 #include <cmath>
 
 #include "systems/models.hpp"
@@ -28,13 +31,42 @@ struct OrbitalDynamics {
   }
 };
 
+struct OrbitalKey {
+  const char* name;
+  double OrbitalParameters::*member;
+  double default_value;
+  const char* meaning;
+};
+
+// The one declaration of the keys; every one is positive.
+constexpr std::array<OrbitalKey, 5> kOrbitalKeys{{
+    {"dt", &OrbitalParameters::dt, 0.05, "Euler step"},
+    {"x_max", &OrbitalParameters::x_max, 0.5, "state box half-width"},
+    {"u_max", &OrbitalParameters::u_max, 2.0, "input box half-width"},
+    {"q", &OrbitalParameters::q, 50.0, "Q = q I"},
+    {"r", &OrbitalParameters::r, 1.0, "R = r I"},
+}};
+
 }  // namespace
 
-Problem make_orbital(const ResolvedParameters& p) {
-  const double x_max = p.at("x_max"), u_max = p.at("u_max");
-  return {make_autodiff_system<4, 2>("orbital", OrbitalDynamics{p.at("dt")}, Box::uniform(4, -x_max, x_max),
-                                     Box::uniform(2, -u_max, u_max), parameter_list(p)),
-          StageCost(p.at("q") * Matrix::Identity(4, 4), p.at("r") * Matrix::Identity(2, 2))};
+std::vector<ParameterInfo> orbital_parameter_infos() {
+  std::vector<ParameterInfo> out;
+  for (const OrbitalKey& k : kOrbitalKeys)
+    out.push_back({k.name, k.default_value, k.meaning, ParameterKind::kPositive});
+  return out;
+}
+
+OrbitalParameters orbital_parameters(const ResolvedParameters& p) {
+  OrbitalParameters out;
+  for (const OrbitalKey& k : kOrbitalKeys) out.*k.member = p.at(k.name);
+  return out;
+}
+
+Problem make_orbital(const ResolvedParameters& resolved) {
+  const OrbitalParameters p = orbital_parameters(resolved);
+  return {make_autodiff_system<4, 2>("orbital", OrbitalDynamics{p.dt}, Box::uniform(4, -p.x_max, p.x_max),
+                                     Box::uniform(2, -p.u_max, p.u_max), parameter_list(resolved)),
+          StageCost(p.q * Matrix::Identity(4, 4), p.r * Matrix::Identity(2, 2))};
 }
 
 }  // namespace tcbench::detail
