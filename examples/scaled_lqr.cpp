@@ -73,7 +73,6 @@ const tcbench::OptionTable<ScaledLqrOptionFields>& option_table_of(
   static const tcbench::OptionTable<O> table(
       "scaled-lqr",
       "V_f = alpha x'Px, P the DARE solution of the linearisation (tcbench's examples/scaled_lqr.cpp)",
-      tcbench::OptionMessageStyle::kQuoted,
       {tcbench::number_option<O>("alpha", "2", "factor on the LQR cost x'Px (>= 1)", &O::alpha, at_least_one),
        tcbench::auto_option<O>("omega",
                                fmt::format("{}; half-width of the box [-omega, omega]^nx where the decrease "

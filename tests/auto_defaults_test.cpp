@@ -209,12 +209,12 @@ TEST(AutoOptions, ListSaysAutoAndTheRule) {
   try {
     (void)make_strategy("lqr", {{"omega", "big"}});
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "strategy 'lqr': omega must be 'auto' or a finite number, got 'big'");
+    EXPECT_STREQ(e.what(), "strategy 'lqr': option 'omega' must be 'auto' or a finite number, got 'big'");
   }
   try {
     (void)make_strategy("lqr-tail", {{"tail", "0"}});
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "strategy 'lqr-tail': tail must be >= 1, got 0");
+    EXPECT_STREQ(e.what(), "strategy 'lqr-tail': option 'tail' must be >= 1, got 0");
   }
 }
 

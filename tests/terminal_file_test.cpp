@@ -146,7 +146,7 @@ TEST(TerminalFile, EveryFieldIsCheckedAndNamed) {
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"].erase("omega"); }),
             "f.json: field 'strategy.options.omega': missing");
   EXPECT_EQ(error_of([](J& j) { j["strategy"]["options"]["omega"] = "-1"; }),
-            "f.json: field 'strategy.options': strategy 'lqr': omega must be positive, got -1");
+            "f.json: field 'strategy.options': strategy 'lqr': option 'omega' must be positive, got -1");
   const std::string asymmetric = error_of([](J& j) { j["cost"]["P"][1][0] = 0.5; });
   EXPECT_TRUE(
       asymmetric.starts_with("f.json: field 'cost.P': must be symmetric, but P[1][0] = 0.5 and P[0][1] = "))

@@ -68,7 +68,6 @@ const tcbench::OptionTable<LyapunovOptionFields>& option_table_of(std::type_iden
   using O = LyapunovOptionFields;
   static const tcbench::OptionTable<O> table(
       "lyapunov-quadratic", "V_f = x'Px, the cost of the LQR gain for rho R (held-out project)",
-      tcbench::OptionMessageStyle::kQuoted,
       {tcbench::number_option<O>("rho", "4", "input weight factor of the detuned gain", &O::rho,
                                  tcbench::positive()),
        tcbench::auto_option<O>("omega",

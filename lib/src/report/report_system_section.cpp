@@ -14,11 +14,11 @@ namespace {
 
 bool is_converged(const ResultRecord* r) { return r->status == ScenarioStatus::kConverged; }
 
-// The OCP back end of a row, shown where some row of the system was not solved by Ipopt.
+// The OCP back end of a row, shown where some row of the system was not solved by the default one.
 bool shows_backend(const std::vector<Group>& groups) {
   for (const auto& g : groups) {
     for (const ResultRecord* r : g.rows) {
-      if (!r->backend.empty() && r->backend != to_string(OcpBackend::kIpopt)) return true;
+      if (!r->backend.empty() && r->backend != to_string(kDefaultOcpBackend)) return true;
     }
   }
   return false;

@@ -44,13 +44,14 @@ class SolvingTime {
 OcpSolver& ThreadSolvers::for_scenario(const Scenario& s) { return solvers_.local().for_scenario(s); }
 
 SolveDispatch::SolveDispatch(SweepContext& c, bool use_workers) : c_(c) {
-  // Only a back end that is not thread-safe needs them: a suite without Ipopt profiles starts none.
+  // Only a back end that is not thread-safe needs them: a suite whose profiles all run on thread-safe
+  // back ends (riccati) starts none.
   const auto& run = c.spec.studies.solver_profiles;
-  const bool any_ipopt = std::any_of(run.begin(), run.end(), [&](const std::string& name) {
+  const bool any_in_workers = std::any_of(run.begin(), run.end(), [&](const std::string& name) {
     const SolverProfile* p = c.spec.find_solver_profile(name);
-    return (p != nullptr ? p->settings.backend : kDefaultOcpBackend) == OcpBackend::kIpopt;
+    return !traits_of(p != nullptr ? p->settings.backend : kDefaultOcpBackend).thread_safe;
   });
-  if (!use_workers || !any_ipopt || c.options.worker_command.empty()) return;
+  if (!use_workers || !any_in_workers || c.options.worker_command.empty()) return;
   command_ = c.options.worker_command;
   registrations_ = registrations_json();
   idle_.push_back(start_worker());
@@ -82,7 +83,7 @@ std::unique_ptr<WorkerProcess> SolveDispatch::start_worker() const {
 }
 
 bool SolveDispatch::in_worker(const Scenario& s) const {
-  return has_workers() && s.solver.backend == OcpBackend::kIpopt;
+  return has_workers() && !traits_of(s.solver.backend).thread_safe;
 }
 
 std::optional<json> SolveDispatch::call(const Scenario& s, json job, double timeout_s, std::string& failure,

@@ -25,7 +25,6 @@ const OptionTable<LqrFiniteTailOptionFields>& option_table_of(std::type_identity
   };
   static const OptionTable<O> table(
       "lqr-tail", "Kohler-Allgower finite tail: cost of M steps of u = Kx on the model",
-      OptionMessageStyle::kBare,
       {auto_option<O>("tail",
                       "auto: smallest M >= 1 with C rho^M <= 1 for the C, rho measured here, docs/theory.md "
                       "§8.2; tail length M >= 1",

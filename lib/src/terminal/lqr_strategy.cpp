@@ -25,7 +25,7 @@ namespace tcbench {
 const OptionTable<LqrOptionFields>& option_table_of(std::type_identity<LqrOptionFields>) {
   using O = LqrOptionFields;
   static const OptionTable<O> table(
-      "lqr", "V_f = x'Px, P the DARE solution of the linearisation at the origin", OptionMessageStyle::kBare,
+      "lqr", "V_f = x'Px, P the DARE solution of the linearisation at the origin",
       {auto_option<O>("omega",
                       fmt::format("{}; half-width of Omega = [-omega, omega]^nx where c_lqr is measured",
                                   kAutoOmegaRule),

@@ -28,7 +28,7 @@ namespace tcbench {
 const OptionTable<NoneOptionFields>& option_table_of(std::type_identity<NoneOptionFields>) {
   using O = NoneOptionFields;
   static const OptionTable<O> table(
-      "none", "no terminal cost, V_f = 0 (certificate: Grune's alpha_N bound)", OptionMessageStyle::kBare,
+      "none", "no terminal cost, V_f = 0 (certificate: Grune's alpha_N bound)",
       {integer_option<O>(
            "riccati_steps", "1000",
            "length of the gamma_k list of the Riccati and LQR-decay recipes (docs/theory.md §6)",

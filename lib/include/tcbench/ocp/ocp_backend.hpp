@@ -23,6 +23,25 @@ inline constexpr OcpBackend kDefaultOcpBackend = OcpBackend::kIpopt;
 
 inline constexpr EnumNames<OcpBackend, 2> kOcpBackendNames{{"ipopt", "riccati"}};
 
+/// What the sweep must know of a back end to schedule it, so that it asks the back end's traits and
+/// never which back end it is: a new back end states its traits here and the sweep needs no edit.
+struct OcpBackendTraits {
+  /// Whether solvers of this back end may run on several threads of one process at once. Ipopt's may
+  /// not (MUMPS is one process-wide library, and the lock around it would serialise every
+  /// factorisation), so the sweep solves its scenarios in worker processes, one solver per process.
+  bool thread_safe = true;
+};
+
+[[nodiscard]] constexpr OcpBackendTraits traits_of(OcpBackend backend) {
+  switch (backend) {
+    case OcpBackend::kIpopt:
+      return {.thread_safe = false};
+    case OcpBackend::kRiccati:
+      return {.thread_safe = true};
+  }
+  return {};
+}
+
 [[nodiscard]] constexpr std::string_view to_string(OcpBackend backend) { return kOcpBackendNames(backend); }
 [[nodiscard]] constexpr std::optional<OcpBackend> parse_ocp_backend(std::string_view name) {
   return kOcpBackendNames.parse(name);

@@ -26,12 +26,6 @@
 
 namespace tcbench {
 
-/// How a complaint about key KEY follows "strategy 'NAME': ".
-enum class OptionMessageStyle {
-  kBare,    ///< "KEY must be ...", as "none", "lqr" and "lqr-tail" say it
-  kQuoted,  ///< "option 'KEY' must be ...", as "avi" and "adp-pi" say it
-};
-
 template <class O>
 struct OptionSpec {
   std::string name;
@@ -138,13 +132,9 @@ OptionSpec<O> auto_option(std::string name, std::string meaning, std::optional<T
 template <class O>
 class OptionTable {
  public:
-  OptionTable(std::string strategy, std::string description, OptionMessageStyle style,
-              std::vector<OptionSpec<O>> specs, const std::vector<std::string>& listing = {},
-              const std::vector<std::string>& check_order = {})
-      : strategy_(std::move(strategy)),
-        description_(std::move(description)),
-        style_(style),
-        specs_(std::move(specs)) {
+  OptionTable(std::string strategy, std::string description, std::vector<OptionSpec<O>> specs,
+              const std::vector<std::string>& listing = {}, const std::vector<std::string>& check_order = {})
+      : strategy_(std::move(strategy)), description_(std::move(description)), specs_(std::move(specs)) {
     for (const std::size_t i : order(listing)) {
       if (specs_[i].read) infos_.push_back({specs_[i].name, specs_[i].default_text, specs_[i].meaning});
     }
@@ -167,11 +157,11 @@ class OptionTable {
       if (Complaint c = spec.read(reader, spec.name, out)) throw Error(message(spec.name, *c));
     }
   }
-  /// "KEY ..." or "option 'KEY' ..." for the first stored value that fails its check.
+  /// "option 'KEY' ..." for the first stored value that fails its check.
   [[nodiscard]] Complaint first_complaint(const O& options) const {
     for (const std::size_t i : check_order_) {
       if (!specs_[i].check) continue;
-      if (Complaint c = specs_[i].check(options)) return styled(specs_[i].name, *c);
+      if (Complaint c = specs_[i].check(options)) return fmt::format("option '{}' {}", specs_[i].name, *c);
     }
     return std::nullopt;
   }
@@ -179,16 +169,12 @@ class OptionTable {
   void validate(const O& options) const {
     if (Complaint c = first_complaint(options)) throw Error(fmt::format("strategy '{}': {}", strategy_, *c));
   }
-  /// "strategy 'NAME': KEY ..." (in the table's style).
+  /// "strategy 'NAME': option 'KEY' ...", the one form of every strategy's complaints.
   [[nodiscard]] std::string message(const std::string& key, const std::string& complaint) const {
-    return fmt::format("strategy '{}': {}", strategy_, styled(key, complaint));
+    return fmt::format("strategy '{}': option '{}' {}", strategy_, key, complaint);
   }
 
  private:
-  [[nodiscard]] std::string styled(const std::string& key, const std::string& complaint) const {
-    return style_ == OptionMessageStyle::kBare ? fmt::format("{} {}", key, complaint)
-                                               : fmt::format("option '{}' {}", key, complaint);
-  }
   // Indices of the specs in the order of `keys` (every key once; empty: declaration order).
   [[nodiscard]] std::vector<std::size_t> order(const std::vector<std::string>& keys) const {
     std::vector<std::size_t> out;
@@ -206,7 +192,6 @@ class OptionTable {
 
   std::string strategy_;
   std::string description_;
-  OptionMessageStyle style_;
   std::vector<OptionSpec<O>> specs_;
   std::vector<OptionInfo> infos_;
   std::vector<std::size_t> check_order_;

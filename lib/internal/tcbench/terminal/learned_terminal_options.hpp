@@ -94,8 +94,7 @@ OptionTable<O> learned_option_table(std::string strategy, std::string descriptio
     at = listing.insert(at, s.name) + 1;
     specs.push_back(std::move(s));
   }
-  return OptionTable<O>(std::move(strategy), std::move(description), OptionMessageStyle::kQuoted,
-                        std::move(specs), listing);
+  return OptionTable<O>(std::move(strategy), std::move(description), std::move(specs), listing);
 }
 
 }  // namespace tcbench
