@@ -18,7 +18,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 struct RandomKkt {
-  StageLayout lay;
+  OcpLayout lay;
   std::vector<MatrixXd> A, B, W;  // W: (nx+nu)^2 per stage, then W_N (nx x nx)
   VectorXd sigma, grad, g;
   VectorXd D;  // empty: D = 0
@@ -31,7 +31,7 @@ RandomKkt random_kkt(int nx, int nu, int N, double shift, bool regularized, std:
     return MatrixXd(MatrixXd::NullaryExpr(r, c, [&] { return normal(rng); }));
   };
   RandomKkt k;
-  k.lay = StageLayout{nx, nu, N};
+  k.lay = OcpLayout{nx, nu, N};
   for (int s = 0; s <= N; ++s) {
     const int d = s < N ? nx + nu : nx;
     const MatrixXd M = random(d, d);
@@ -54,8 +54,8 @@ RandomKkt random_kkt(int nx, int nu, int N, double shift, bool regularized, std:
 
 // The KKT matrix [H J'; J 0] in the flat layout z = [u_0, x_1, u_1, ..., x_N].
 MatrixXd dense_kkt(const RandomKkt& k) {
-  const StageLayout& l = k.lay;
-  const int n = l.horizon * l.nb(), m = l.horizon * l.nx;
+  const OcpLayout& l = k.lay;
+  const int n = l.num_variables(), m = l.num_constraints();
   MatrixXd K = MatrixXd::Zero(n + m, n + m);
   for (int s = 0; s < l.horizon; ++s) {
     if (s == 0) {

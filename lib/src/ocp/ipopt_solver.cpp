@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "ocp/non_finite_probe.hpp"
+#include "ocp/ocp_layout.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/ocp/mumps_lock.hpp"
 #include "tcbench/spelling.hpp"
@@ -73,17 +74,12 @@ SolveStatus map_status(Ipopt::ApplicationReturnStatus s) {
   return SolveStatus::kInternalError;
 }
 
-// Multiple-shooting NLP. Variables z = [u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N]; block k holds
-// (u_k, x_{k+1}), so (x_k, u_k) for k >= 1 is one contiguous run of nx + nu variables, which makes
-// every Hessian block of the Lagrangian a dense lower triangle over consecutive indices.
-// Constraints g_k = f(x_k, u_k) - x_{k+1} = 0, k = 0..N-1.
+// Multiple-shooting NLP in the layout of ocp/ocp_layout.hpp: every Hessian block of the Lagrangian is a
+// dense lower triangle over consecutive indices. Constraints g_k = f(x_k, u_k) - x_{k+1} = 0.
 class OcpTnlp final : public Ipopt::TNLP {
  public:
   OcpTnlp(int nx, int nu, int horizon)
-      : nx_(nx),
-        nu_(nu),
-        nb_(nx + nu),
-        N_(horizon),
+      : lay_{nx, nu, horizon},
         x_next_(nx),
         A_(nx, nx),
         B_(nx, nu),
@@ -102,36 +98,27 @@ class OcpTnlp final : public Ipopt::TNLP {
     non_finite_.reset();
   }
 
-  [[nodiscard]] int num_variables() const { return N_ * nb_; }
-  [[nodiscard]] int num_constraints() const { return N_ * nx_; }
+  [[nodiscard]] const detail::OcpLayout& layout() const { return lay_; }
   [[nodiscard]] const PrimalDual& result() const { return result_; }
   [[nodiscard]] double objective() const { return objective_; }
   /// The first non-finite value an evaluation of this solve met (tcbench/non_finite.hpp).
   [[nodiscard]] const std::optional<NonFiniteValue>& non_finite() const { return non_finite_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
-    n = num_variables();
-    m = num_constraints();
-    nnz_jac_g = N_ * (nx_ * nu_ + nx_) + (N_ - 1) * nx_ * nx_;
-    nnz_h_lag = tri(nu_) + (N_ - 1) * tri(nb_) + tri(nx_);
+    n = lay_.num_variables();
+    m = lay_.num_constraints();
+    nnz_jac_g = lay_.horizon * (lay_.nx * lay_.nu + lay_.nx) + (lay_.horizon - 1) * lay_.nx * lay_.nx;
+    nnz_h_lag = tri(lay_.nu) + (lay_.horizon - 1) * tri(lay_.nb()) + tri(lay_.nx);
     style = C_STYLE;
     return true;
   }
 
-  bool get_bounds_info(Index, Number* z_l, Number* z_u, Index m, Number* g_l, Number* g_u) override {
-    const Box& X = problem_->system->state_box();
-    const Box& U = problem_->system->input_box();
-    for (int k = 0; k < N_; ++k) {
-      for (int i = 0; i < nu_; ++i) {
-        z_l[u_index(k) + i] = finite_or_inf(U.lower(i));
-        z_u[u_index(k) + i] = finite_or_inf(U.upper(i));
-      }
-      const bool terminal_state = (k + 1 == N_);  // x_N is free (no terminal set in any scheme)
-      for (int i = 0; i < nx_; ++i) {
-        z_l[x_index(k + 1) + i] = terminal_state ? -kIpoptInfinity : finite_or_inf(X.lower(i));
-        z_u[x_index(k + 1) + i] = terminal_state ? kIpoptInfinity : finite_or_inf(X.upper(i));
-      }
-    }
+  bool get_bounds_info(Index n, Number* z_l, Number* z_u, Index m, Number* g_l, Number* g_u) override {
+    Eigen::Map<Vector> lower(z_l, n), upper(z_u, n);
+    detail::box_bounds(lay_, *problem_->system, lower, upper);
+    const auto ipopt_bound = [](double b) { return finite_or_inf(b); };
+    lower = lower.unaryExpr(ipopt_bound);
+    upper = upper.unaryExpr(ipopt_bound);
     for (int j = 0; j < m; ++j) g_l[j] = g_u[j] = 0.0;
     return true;
   }
@@ -147,13 +134,8 @@ class OcpTnlp final : public Ipopt::TNLP {
       if (init_lambda) Eigen::Map<Vector>(lambda, m) = warm_->lambda;
       return true;
     }
-    // Cold start: inputs zero, every state equal to x0 (a rollout could diverge on unstable plants).
-    if (init_z) {
-      for (int k = 0; k < N_; ++k) {
-        for (int i = 0; i < nu_; ++i) z[u_index(k) + i] = 0.0;
-        for (int i = 0; i < nx_; ++i) z[x_index(k + 1) + i] = x0_(i);
-      }
-    }
+    // The cold start of ocp/ocp_layout.hpp, written through Ipopt's flags of what it asks for.
+    if (init_z) detail::cold_start_primal(lay_, x0_, Eigen::Map<Vector>(z, n));
     if (init_bound_mult) {
       Eigen::Map<Vector>(z_L, n).setZero();
       Eigen::Map<Vector>(z_U, n).setZero();
@@ -165,8 +147,8 @@ class OcpTnlp final : public Ipopt::TNLP {
   bool eval_f(Index, const Number* z, bool, Number& obj) override {
     const StageCost& cost = problem_->cost;
     double total = cost.value(x0_, u_at(z, 0));
-    for (int k = 1; k < N_; ++k) total += cost.value(x_at(z, k), u_at(z, k));
-    total += terminal_->value(x_at(z, N_));
+    for (int k = 1; k < lay_.horizon; ++k) total += cost.value(x_at(z, k), u_at(z, k));
+    total += terminal_->value(x_at(z, lay_.horizon));
     obj = total;
     return finite_or_noted(std::isfinite(obj), z, nullptr,
                            bit(ModelFunction::kStageCost) | bit(ModelFunction::kTerminalCost));
@@ -175,11 +157,12 @@ class OcpTnlp final : public Ipopt::TNLP {
   bool eval_grad_f(Index n, const Number* z, bool, Number* grad) override {
     const StageCost& cost = problem_->cost;
     Eigen::Map<Vector> g(grad, n);
-    cost.gradient(x0_, u_at(z, 0), grad_x_, g.segment(u_index(0), nu_));
-    for (int k = 1; k < N_; ++k) {
-      cost.gradient(x_at(z, k), u_at(z, k), g.segment(x_index(k), nx_), g.segment(u_index(k), nu_));
+    cost.gradient(x0_, u_at(z, 0), grad_x_, g.segment(lay_.u_index(0), lay_.nu));
+    for (int k = 1; k < lay_.horizon; ++k) {
+      cost.gradient(x_at(z, k), u_at(z, k), g.segment(lay_.x_index(k), lay_.nx),
+                    g.segment(lay_.u_index(k), lay_.nu));
     }
-    terminal_->gradient(x_at(z, N_), g.segment(x_index(N_), nx_));
+    terminal_->gradient(x_at(z, lay_.horizon), g.segment(lay_.x_index(lay_.horizon), lay_.nx));
     return finite_or_noted(g.allFinite(), z, nullptr,
                            bit(ModelFunction::kStageCost) | bit(ModelFunction::kTerminalGradient));
   }
@@ -187,9 +170,9 @@ class OcpTnlp final : public Ipopt::TNLP {
   bool eval_g(Index, const Number* z, bool, Index m, Number* g) override {
     const System& sys = *problem_->system;
     Eigen::Map<Vector> out(g, m);
-    for (int k = 0; k < N_; ++k) {
+    for (int k = 0; k < lay_.horizon; ++k) {
       sys.step(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), x_next_);
-      out.segment(k * nx_, nx_) = x_next_ - x_at(z, k + 1);
+      out.segment(lay_.g_index(k), lay_.nx) = x_next_ - x_at(z, k + 1);
     }
     return finite_or_noted(out.allFinite(), z, nullptr, bit(ModelFunction::kDynamics));
   }
@@ -198,26 +181,26 @@ class OcpTnlp final : public Ipopt::TNLP {
                   Number* values) override {
     Index e = 0;
     if (values == nullptr) {
-      for (int k = 0; k < N_; ++k) {
-        const int r0 = k * nx_;
-        for (int r = 0; r < nx_; ++r) {
+      for (int k = 0; k < lay_.horizon; ++k) {
+        const int r0 = lay_.g_index(k);
+        for (int r = 0; r < lay_.nx; ++r) {
           if (k > 0) {
-            for (int c = 0; c < nx_; ++c, ++e) set_entry(rows, cols, e, r0 + r, x_index(k) + c);
+            for (int c = 0; c < lay_.nx; ++c, ++e) set_entry(rows, cols, e, r0 + r, lay_.x_index(k) + c);
           }
-          for (int c = 0; c < nu_; ++c, ++e) set_entry(rows, cols, e, r0 + r, u_index(k) + c);
-          set_entry(rows, cols, e++, r0 + r, x_index(k + 1) + r);
+          for (int c = 0; c < lay_.nu; ++c, ++e) set_entry(rows, cols, e, r0 + r, lay_.u_index(k) + c);
+          set_entry(rows, cols, e++, r0 + r, lay_.x_index(k + 1) + r);
         }
       }
       return true;
     }
     const System& sys = *problem_->system;
-    for (int k = 0; k < N_; ++k) {
+    for (int k = 0; k < lay_.horizon; ++k) {
       sys.linearize(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), x_next_, A_, B_);
-      for (int r = 0; r < nx_; ++r) {
+      for (int r = 0; r < lay_.nx; ++r) {
         if (k > 0) {
-          for (int c = 0; c < nx_; ++c) values[e++] = A_(r, c);
+          for (int c = 0; c < lay_.nx; ++c) values[e++] = A_(r, c);
         }
-        for (int c = 0; c < nu_; ++c) values[e++] = B_(r, c);
+        for (int c = 0; c < lay_.nu; ++c) values[e++] = B_(r, c);
         values[e++] = -1.0;
       }
     }
@@ -232,26 +215,27 @@ class OcpTnlp final : public Ipopt::TNLP {
               Index* rows, Index* cols, Number* values) override {
     Index e = 0;
     if (values == nullptr) {
-      lower_triangle_structure(u_index(0), nu_, rows, cols, e);
-      for (int k = 1; k < N_; ++k) lower_triangle_structure(x_index(k), nb_, rows, cols, e);
-      lower_triangle_structure(x_index(N_), nx_, rows, cols, e);
+      lower_triangle_structure(lay_.u_index(0), lay_.nu, rows, cols, e);
+      for (int k = 1; k < lay_.horizon; ++k)
+        lower_triangle_structure(lay_.x_index(k), lay_.nb(), rows, cols, e);
+      lower_triangle_structure(lay_.x_index(lay_.horizon), lay_.nx, rows, cols, e);
       return true;
     }
     const System& sys = *problem_->system;
     const Matrix& Q = problem_->cost.Q();
     const Matrix& R = problem_->cost.R();
-    for (int k = 0; k < N_; ++k) {
-      const Eigen::Map<const Vector> lam(lambda + k * nx_, nx_);
+    for (int k = 0; k < lay_.horizon; ++k) {
+      const Eigen::Map<const Vector> lam(lambda + lay_.g_index(k), lay_.nx);
       sys.lambda_hessian(k == 0 ? VectorView(x0_) : VectorView(x_at(z, k)), u_at(z, k), lam, H_);
-      H_.topLeftCorner(nx_, nx_) += (2.0 * sigma) * Q;
-      H_.bottomRightCorner(nu_, nu_) += (2.0 * sigma) * R;
+      H_.topLeftCorner(lay_.nx, lay_.nx) += (2.0 * sigma) * Q;
+      H_.bottomRightCorner(lay_.nu, lay_.nu) += (2.0 * sigma) * R;
       if (k == 0) {
-        lower_triangle_values(H_.bottomRightCorner(nu_, nu_), values, e);
+        lower_triangle_values(H_.bottomRightCorner(lay_.nu, lay_.nu), values, e);
       } else {
         lower_triangle_values(H_, values, e);
       }
     }
-    terminal_->hessian(x_at(z, N_), Hf_);
+    terminal_->hessian(x_at(z, lay_.horizon), Hf_);
     Hf_ *= sigma;
     lower_triangle_values(Hf_, values, e);
     (void)finite_or_noted(Eigen::Map<const Vector>(values, e).allFinite(), z, lambda,
@@ -268,9 +252,6 @@ class OcpTnlp final : public Ipopt::TNLP {
     result_.lambda = Eigen::Map<const Vector>(lambda, m);
     objective_ = obj_value;
   }
-
-  [[nodiscard]] int u_index(int k) const { return k * nb_; }
-  [[nodiscard]] int x_index(int k) const { return (k - 1) * nb_ + nu_; }  // k >= 1
 
  private:
   static int tri(int d) { return d * (d + 1) / 2; }
@@ -289,28 +270,28 @@ class OcpTnlp final : public Ipopt::TNLP {
       for (int c = 0; c <= r; ++c) values[e++] = block(r, c);
     }
   }
-  Eigen::Map<const Vector> u_at(const Number* z, int k) const { return {z + u_index(k), nu_}; }
-  Eigen::Map<const Vector> x_at(const Number* z, int k) const { return {z + x_index(k), nx_}; }
+  Eigen::Map<const Vector> u_at(const Number* z, int k) const { return {z + lay_.u_index(k), lay_.nu}; }
+  Eigen::Map<const Vector> x_at(const Number* z, int k) const { return {z + lay_.x_index(k), lay_.nx}; }
 
   // `finite`; when false, remembers the first non-finite value among `which` at z (and the multipliers
   // `lambda` of the dynamics, for the Hessian), unless this solve met one before.
   bool finite_or_noted(bool finite, const Number* z, const Number* lambda, ModelFunctions which) {
     if (finite || non_finite_) return finite;
     non_finite_ = detail::first_non_finite_in_ocp(
-        *problem_, *terminal_, N_,
+        *problem_, *terminal_, lay_.horizon,
         [&](int k) {
           detail::OcpPoint p;
           p.x = k == 0 ? x0_ : Vector(x_at(z, k));
-          if (k == N_) return p;
+          if (k == lay_.horizon) return p;
           p.u = u_at(z, k);
-          if (lambda != nullptr) p.lambda = Eigen::Map<const Vector>(lambda + k * nx_, nx_);
+          if (lambda != nullptr) p.lambda = Eigen::Map<const Vector>(lambda + lay_.g_index(k), lay_.nx);
           return p;
         },
         which);
     return finite;
   }
 
-  int nx_, nu_, nb_, N_;
+  detail::OcpLayout lay_;
   const Problem* problem_ = nullptr;
   const TerminalCost* terminal_ = nullptr;
   const PrimalDual* warm_ = nullptr;
@@ -396,8 +377,36 @@ struct IpoptOcpSolver::Impl {
   SolverSettings settings;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   Ipopt::SmartPtr<OcpTnlp> tnlp;
-  int nx = 0, nu = 0, horizon = 0;
   bool structure_ready = false;  // a previous solve of this shape succeeded, so ReOptimize may reuse it
+
+  // Ipopt's structures are per shape: a new (nx, nu, N) starts from a new TNLP.
+  void ensure_shape(const detail::OcpLayout& layout) {
+    if (Ipopt::IsValid(tnlp) && tnlp->layout() == layout) return;
+    tnlp = new OcpTnlp(layout.nx, layout.nu, layout.horizon);
+    structure_ready = false;
+  }
+
+  // The options of a warm or a cold start; true when Ipopt may reuse its structures.
+  bool set_start_options(bool warm) {
+    auto opt = app->Options();
+    if (warm) {
+      opt->SetStringValue("warm_start_init_point", "yes");
+      opt->SetNumericValue("mu_init", settings.warm_start_mu_init);
+      opt->SetNumericValue("warm_start_bound_push", settings.warm_start_bound_push);
+      opt->SetNumericValue("warm_start_mult_bound_push", settings.warm_start_bound_push);
+    } else {
+      opt->SetStringValue("warm_start_init_point", "no");
+      opt->SetNumericValue("mu_init", 0.1);
+    }
+    // Reuse Ipopt's structures only within a warm-started sequence (a closed loop). A cold solve always
+    // starts from fresh structures: MUMPS keeps state such as a raised pivot tolerance in its symbolic
+    // data, so reusing across unrelated solves would make results depend on what this thread solved
+    // before, and sweeps would differ between thread counts (seen: 2e-9 in u on 1 of 200 solves).
+    const bool reuse = settings.reuse_structure && structure_ready && warm;
+    opt->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
+    apply_user_options();
+    return reuse;
+  }
 
   void set_common_options() {
     auto opt = app->Options();
@@ -464,38 +473,14 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
     return out;
   }
   Impl& s = *impl_;
-  const bool same_shape = Ipopt::IsValid(s.tnlp) && s.nx == nx && s.nu == nu && s.horizon == horizon;
-  if (!same_shape) {
-    s.tnlp = new OcpTnlp(nx, nu, horizon);
-    s.nx = nx;
-    s.nu = nu;
-    s.horizon = horizon;
-    s.structure_ready = false;
-  }
-  const int n = s.tnlp->num_variables(), m = s.tnlp->num_constraints();
-  if (warm_start != nullptr && (warm_start->z.size() != n || warm_start->lambda.size() != m ||
-                                warm_start->z_lower.size() != n || warm_start->z_upper.size() != n)) {
+  const detail::OcpLayout layout{nx, nu, horizon};
+  s.ensure_shape(layout);
+  if (warm_start != nullptr && !detail::has_layout_shape(layout, *warm_start)) {
     warm_start = nullptr;  // a warm start of another shape is useless, not an error
   }
   s.tnlp->set_request(&problem, &terminal, x0, warm_start);
 
-  auto opt = s.app->Options();
-  if (warm_start != nullptr) {
-    opt->SetStringValue("warm_start_init_point", "yes");
-    opt->SetNumericValue("mu_init", s.settings.warm_start_mu_init);
-    opt->SetNumericValue("warm_start_bound_push", s.settings.warm_start_bound_push);
-    opt->SetNumericValue("warm_start_mult_bound_push", s.settings.warm_start_bound_push);
-  } else {
-    opt->SetStringValue("warm_start_init_point", "no");
-    opt->SetNumericValue("mu_init", 0.1);
-  }
-  // Reuse Ipopt's structures only within a warm-started sequence (a closed loop). A cold solve always
-  // starts from fresh structures: MUMPS keeps state such as a raised pivot tolerance in its symbolic
-  // data, so reusing across unrelated solves would make results depend on what this thread solved
-  // before, and sweeps would differ between thread counts (seen: 2e-9 in u on 1 of 200 solves).
-  const bool reuse = s.settings.reuse_structure && s.structure_ready && warm_start != nullptr;
-  opt->SetStringValue("warm_start_same_structure", reuse ? "yes" : "no");
-  s.apply_user_options();
+  const bool reuse = s.set_start_options(warm_start != nullptr);
 
   const MumpsLockStats lock_before = mumps_lock_stats_thread();
   const Stopwatch watch;
@@ -517,16 +502,10 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
   if (auto stats = s.app->Statistics(); Ipopt::IsValid(stats)) out.iterations = stats->IterationCount();
 
   const PrimalDual& r = s.tnlp->result();
-  if (r.z.size() != n) return out;  // Ipopt stopped before producing an iterate
+  if (r.z.size() != layout.num_variables()) return out;  // Ipopt stopped before producing an iterate
   out.iterate = r;
   out.objective = s.tnlp->objective();
-  out.x.resize(nx, horizon + 1);
-  out.u.resize(nu, horizon);
-  out.x.col(0) = x0;
-  for (int k = 0; k < horizon; ++k) {
-    out.u.col(k) = r.z.segment(s.tnlp->u_index(k), nu);
-    out.x.col(k + 1) = r.z.segment(s.tnlp->x_index(k + 1), nx);
-  }
+  detail::unpack_trajectories(layout, x0, out);
   return out;
 }
 

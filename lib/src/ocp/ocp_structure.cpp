@@ -17,17 +17,17 @@ class StagedOcp final : public OcpStructure {
   using VecU = typename Kkt::VecU;
 
  public:
-  explicit StagedOcp(const StageLayout& layout)
+  explicit StagedOcp(const OcpLayout& layout)
       : lay_(layout),
         kkt_(layout),
-        sigma_(layout.horizon * layout.nb()),
+        sigma_(layout.num_variables()),
         Q_(layout.nx, layout.nx),
         R_(layout.nu, layout.nu),
         x0_(layout.nx),
         fx_(layout.nx) {}
 
-  [[nodiscard]] int num_variables() const override { return lay_.horizon * lay_.nb(); }
-  [[nodiscard]] int num_constraints() const override { return lay_.horizon * lay_.nx; }
+  [[nodiscard]] int num_variables() const override { return lay_.num_variables(); }
+  [[nodiscard]] int num_constraints() const override { return lay_.num_constraints(); }
 
   void bind(const Problem& problem, const TerminalCost& terminal, const VectorView& x0) override {
     system_ = problem.system.get();
@@ -191,7 +191,7 @@ class StagedOcp final : public OcpStructure {
   }
   Eigen::Map<const VecU> input(const Vector& z, int k) const { return {z.data() + lay_.u_index(k), lay_.nu}; }
 
-  StageLayout lay_;
+  OcpLayout lay_;
   Kkt kkt_;
   const Problem* problem_ = nullptr;
   const System* system_ = nullptr;
@@ -208,7 +208,7 @@ class StagedOcp final : public OcpStructure {
 }  // namespace
 
 std::unique_ptr<OcpStructure> make_ocp_structure(int nx, int nu, int horizon) {
-  const StageLayout layout{nx, nu, horizon};
+  const OcpLayout layout{nx, nu, horizon};
   if (nx == 4 && nu == 2) return std::make_unique<StagedOcp<4, 2>>(layout);
   if (nx == 2 && nu == 1) return std::make_unique<StagedOcp<2, 1>>(layout);
   if (nx == 1 && nu == 1) return std::make_unique<StagedOcp<1, 1>>(layout);

@@ -28,20 +28,10 @@
 
 #include <vector>
 
+#include "ocp/ocp_layout.hpp"
 #include "small_cholesky.hpp"
 
 namespace tcbench::detail {
-
-/// Sizes and the offsets of the flat layout z = [u_0, x_1, u_1, ..., u_{N-1}, x_N], g = [g_0, ..., g_{N-1}].
-struct StageLayout {
-  int nx = 0;
-  int nu = 0;
-  int horizon = 0;
-  [[nodiscard]] int nb() const { return nx + nu; }
-  [[nodiscard]] int u_index(int k) const { return k * nb(); }
-  [[nodiscard]] int x_index(int k) const { return (k - 1) * nb() + nu; }  // k >= 1
-  [[nodiscard]] int g_index(int k) const { return k * nx; }
-};
 
 template <int NX, int NU>
 class RiccatiKkt {
@@ -74,7 +64,7 @@ class RiccatiKkt {
     VecX sd;
   };
 
-  explicit RiccatiKkt(const StageLayout& layout)
+  explicit RiccatiKkt(const OcpLayout& layout)
       : lay_(layout),
         stages_(static_cast<std::size_t>(layout.horizon), make_stage(layout.nx, layout.nu)),
         WN_(layout.nx, layout.nx),
@@ -231,7 +221,7 @@ class RiccatiKkt {
     }
   }
 
-  StageLayout lay_;
+  OcpLayout lay_;
   std::vector<Stage> stages_;
   MatX WN_, PN_;
   VecX pN_;

@@ -1,5 +1,5 @@
-// RiccatiOcpSolver (tcbench/ocp/riccati_solver.hpp): problem (7) in the Ipopt back end's layout, bounds
-// relaxed as Ipopt relaxes them, starting points as the Ipopt back end makes them, and the interior-point
+// RiccatiOcpSolver (tcbench/ocp/riccati_solver.hpp): problem (7) in the layout of ocp/ocp_layout.hpp, bounds
+// relaxed as Ipopt relaxes them, the layout's cold start (the Ipopt back end's), and the interior-point
 // method of ocp/interior_point.hpp on the stage structure of ocp/ocp_structure.hpp.
 #include "tcbench/ocp/riccati_solver.hpp"
 
@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "ocp/interior_point.hpp"
+#include "ocp/ocp_layout.hpp"
 #include "ocp/ocp_structure.hpp"
 #include "tcbench/error.hpp"
 #include "tcbench/stopwatch.hpp"
@@ -26,10 +27,9 @@ double relaxed(double bound, double factor, double sign) {
   return bound + sign * factor * std::max(1.0, std::abs(bound));
 }
 
-bool usable_warm_start(const PrimalDual* w, Eigen::Index n, Eigen::Index m) {
-  return w != nullptr && w->z.size() == n && w->z_lower.size() == n && w->z_upper.size() == n &&
-         w->lambda.size() == m && w->z.allFinite() && w->z_lower.allFinite() && w->z_upper.allFinite() &&
-         w->lambda.allFinite();
+bool usable_warm_start(const PrimalDual* w, const detail::OcpLayout& layout) {
+  return w != nullptr && detail::has_layout_shape(layout, *w) && w->z.allFinite() && w->z_lower.allFinite() &&
+         w->z_upper.allFinite() && w->lambda.allFinite();
 }
 
 }  // namespace
@@ -52,53 +52,27 @@ struct RiccatiOcpSolver::Impl {
   RiccatiSettings riccati;
   std::unique_ptr<detail::OcpStructure> nlp;
   detail::InteriorPoint ip;
-  int nx = 0, nu = 0, horizon = 0;
+  detail::OcpLayout layout;
   Vector lower, upper;
   RiccatiSolveStats stats;
 
   // Workspace is per shape: a new (nx, nu, N) allocates once, the same shape again does not.
-  void ensure_shape(int nx_, int nu_, int horizon_) {
-    if (nlp && nx == nx_ && nu == nu_ && horizon == horizon_) return;
-    nlp = detail::make_ocp_structure(nx_, nu_, horizon_);
-    nx = nx_;
-    nu = nu_;
-    horizon = horizon_;
-    const int n = nlp->num_variables(), m = nlp->num_constraints();
+  void ensure_shape(const detail::OcpLayout& wanted) {
+    if (nlp && layout == wanted) return;
+    nlp = detail::make_ocp_structure(wanted.nx, wanted.nu, wanted.horizon);
+    layout = wanted;
+    const int n = layout.num_variables(), m = layout.num_constraints();
     ip.resize(n, m, settings.max_iter, /*with_restoration=*/true);
     lower.resize(n);
     upper.resize(n);
   }
 
-  // Boxes on every u_k and on x_1..x_{N-1}; x_N is free (no terminal set in any scheme).
+  // The boxes of ocp/ocp_layout.hpp, relaxed as Ipopt relaxes them (x_N stays free).
   void set_bounds(const System& sys) {
-    const Box& X = sys.state_box();
-    const Box& U = sys.input_box();
+    detail::box_bounds(layout, sys, lower, upper);
     const double f = riccati.bound_relax_factor;
-    const int nb = nx + nu;
-    for (int k = 0; k < horizon; ++k) {
-      for (int i = 0; i < nu; ++i) {
-        lower(k * nb + i) = relaxed(U.lower(i), f, -1.0);
-        upper(k * nb + i) = relaxed(U.upper(i), f, 1.0);
-      }
-      const bool terminal = (k + 1 == horizon);
-      for (int i = 0; i < nx; ++i) {
-        lower(k * nb + nu + i) = terminal ? -INFINITY : relaxed(X.lower(i), f, -1.0);
-        upper(k * nb + nu + i) = terminal ? INFINITY : relaxed(X.upper(i), f, 1.0);
-      }
-    }
-  }
-
-  // The Ipopt back end's cold start: inputs zero, every state equal to x0, multipliers zero.
-  void cold_start(const VectorView& x0, PrimalDual& it) const {
-    const int n = horizon * (nx + nu), m = horizon * nx;
-    it.z.resize(n);
-    for (int k = 0; k < horizon; ++k) {
-      it.z.segment(k * (nx + nu), nu).setZero();
-      it.z.segment(k * (nx + nu) + nu, nx) = x0;
-    }
-    it.z_lower.setZero(n);
-    it.z_upper.setZero(n);
-    it.lambda.setZero(m);
+    lower = lower.unaryExpr([f](double b) { return relaxed(b, f, -1.0); });
+    upper = upper.unaryExpr([f](double b) { return relaxed(b, f, 1.0); });
   }
 
   [[nodiscard]] detail::InteriorPointSettings ip_settings(bool warm) const {
@@ -121,24 +95,12 @@ struct RiccatiOcpSolver::Impl {
   void honor_original_bounds(const System& sys, Vector& z) const {
     const Box& X = sys.state_box();
     const Box& U = sys.input_box();
-    const int nb = nx + nu;
-    for (int k = 0; k < horizon; ++k) {
-      auto u = z.segment(k * nb, nu);
+    for (int k = 0; k < layout.horizon; ++k) {
+      auto u = z.segment(layout.u_index(k), layout.nu);
       u = u.cwiseMax(U.lower).cwiseMin(U.upper);
-      if (k + 1 == horizon) break;  // x_N is free
-      auto x = z.segment(k * nb + nu, nx);
+      if (k + 1 == layout.horizon) break;  // x_N is free
+      auto x = z.segment(layout.x_index(k + 1), layout.nx);
       x = x.cwiseMax(X.lower).cwiseMin(X.upper);
-    }
-  }
-
-  void fill_trajectories(const VectorView& x0, OcpSolution& out) const {
-    const int nb = nx + nu;
-    out.x.resize(nx, horizon + 1);
-    out.u.resize(nu, horizon);
-    out.x.col(0) = x0;
-    for (int k = 0; k < horizon; ++k) {
-      out.u.col(k) = out.iterate.z.segment(k * nb, nu);
-      out.x.col(k + 1) = out.iterate.z.segment(k * nb + nu, nx);
     }
   }
 };
@@ -182,17 +144,16 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
     out.cpu_time_s = watch.cpu_s();
     return;
   }
-  s.ensure_shape(nx, nu, horizon);
-  const int n = s.nlp->num_variables(), m = s.nlp->num_constraints();
+  s.ensure_shape(detail::OcpLayout{nx, nu, horizon});
   // A warm start of another shape (or with non-finite entries) is useless, not an error.
-  const bool warm = usable_warm_start(warm_start, n, m);
+  const bool warm = usable_warm_start(warm_start, s.layout);
   if (warm && warm_start != &out.iterate) {
     out.iterate.z = warm_start->z;
     out.iterate.z_lower = warm_start->z_lower;
     out.iterate.z_upper = warm_start->z_upper;
     out.iterate.lambda = warm_start->lambda;
   } else if (!warm) {
-    s.cold_start(x0, out.iterate);
+    detail::cold_start(s.layout, x0, out.iterate);
   }
   s.set_bounds(*problem.system);
   s.nlp->bind(problem, terminal, x0);
@@ -203,7 +164,7 @@ void RiccatiOcpSolver::solve_into(const Problem& problem, const TerminalCost& te
   out.warm_started = warm;
   out.non_finite = s.nlp->non_finite();
   s.honor_original_bounds(*problem.system, out.iterate.z);
-  s.fill_trajectories(x0, out);
+  detail::unpack_trajectories(s.layout, x0, out);
   out.wall_time_s = watch.wall_s();
   out.cpu_time_s = watch.cpu_s();
 }
