@@ -509,33 +509,4 @@ OcpSolution IpoptOcpSolver::solve(const Problem& problem, const TerminalCost& te
   return out;
 }
 
-PrimalDual shift_warm_start(const OcpSolution& previous, const System& system) {
-  const int nx = system.nx(), nu = system.nu(), nb = nx + nu;
-  const PrimalDual& p = previous.iterate;
-  const auto n = p.z.size(), m = p.lambda.size();
-  PrimalDual w;
-  w.z.resize(n);
-  w.z_lower.resize(n);
-  w.z_upper.resize(n);
-  w.lambda.resize(m);
-  // Shift every block (u_k, x_{k+1}) one step forward; the last block repeats itself.
-  w.z.head(n - nb) = p.z.tail(n - nb);
-  w.z_lower.head(n - nb) = p.z_lower.tail(n - nb);
-  w.z_upper.head(n - nb) = p.z_upper.tail(n - nb);
-  w.z.tail(nb) = p.z.tail(nb);
-  w.z_lower.tail(nb) = p.z_lower.tail(nb);
-  w.z_upper.tail(nb) = p.z_upper.tail(nb);
-  w.lambda.head(m - nx) = p.lambda.tail(m - nx);
-  w.lambda.tail(nx) = p.lambda.tail(nx);
-  // Predict the new terminal state from the old one under the repeated last input.
-  if (previous.horizon >= 1) {
-    const Vector u_last = p.z.segment(n - nb, nu);
-    const Vector x_last = p.z.tail(nx);
-    Vector x_pred(nx);
-    system.step(x_last, u_last, x_pred);
-    if (x_pred.allFinite()) w.z.tail(nx) = x_pred;
-  }
-  return w;
-}
-
 }  // namespace tcbench
