@@ -191,6 +191,82 @@ KnownOutcomes known_outcomes(const std::vector<detail::StoredRow>& rows) {
   return known;
 }
 
+// A fresh run must not append to another run's results; a resumed one must continue a run of tcbench.
+void check_output_usable(const SweepContext& c, const std::string& results_path) {
+  if (!c.options.resume && fs::exists(results_path) && fs::file_size(results_path) > 0) {
+    throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
+                            results_path));
+  }
+  if (c.options.resume) detail::check_resumable_record(c.dir);
+}
+
+// The shard's scenarios without a stored outcome, in shard order.
+std::vector<const Scenario*> scenarios_to_run(const std::vector<Scenario>& shard, const KnownOutcomes& done) {
+  std::vector<const Scenario*> todo;
+  for (const auto& s : shard) {
+    if (!done.contains(s.id)) todo.push_back(&s);
+  }
+  return todo;
+}
+
+// Says in the summary how many threads solve and why; returns how many CPUs training may use.
+int choose_threads(const SweepOptions& options, SweepSummary& summary) {
+  const UsableCpus cpus = usable_cpus();
+  summary.cpu_limits = cpus.limits;
+  summary.threads = options.timing ? 1 : (options.jobs > 0 ? options.jobs : cpus.count);
+  summary.jobs_chosen_by =
+      options.timing ? "timing mode" : (options.jobs > 0 ? "requested" : cpus.chosen_by());
+  summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
+  return cpus.count;
+}
+
+// The loops' counts into the summary, once every scenario and search has ended.
+void count_outcomes(const SweepContext& c, const detail::LoopCounts& counts,
+                    const detail::SolveDispatch& solves, std::size_t todo, std::size_t searches,
+                    SweepSummary& summary) {
+  summary.run = counts.finished.load();
+  summary.converged = counts.converged.load();
+  summary.errors = counts.errors.load();
+  summary.crashed = counts.crashed.load();
+  summary.solving_s = solves.solving_s();
+  summary.stopped_because = c.abort_reason;
+  summary.search_groups = searches;
+  summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo);
+}
+
+// Solves the shard's grid scenarios, then its horizon searches, on the summary's threads.
+void solve_shard(SweepContext& c, const detail::Trainings& trainings,
+                 const std::vector<const Scenario*>& todo, const std::vector<const SearchGroup*>& my_searches,
+                 const detail::RowOrder& order, detail::SolveDispatch& solves, detail::OutcomeStore& store,
+                 SweepSummary& summary) {
+  if (c.observer != nullptr) c.observer->on_start(todo.size(), summary.skipped, my_searches.size());
+  tbb::task_arena arena(summary.threads);
+  if (solves.has_workers()) summary.worker_processes = summary.threads;
+  const detail::References refs(needing_references(todo, my_searches), c, arena, solves);
+  detail::LoopCounts counts;
+  Executor ex(c, trainings, refs, solves, store, order.grid_ids(), counts);
+  run_grid(todo, c, ex, arena, counts);
+  if (!c.stopping()) {
+    run_searches(my_searches, c, ex, store, arena, counts);
+  } else if (!my_searches.empty()) {
+    counts.interrupted = true;  // the searches never started
+  }
+  count_outcomes(c, counts, solves, todo.size(), my_searches.size(), summary);
+}
+
+// The side files and the results of the shard, then its run record.
+void write_outputs(SweepContext& c, const detail::Trainings& trainings, const std::vector<Scenario>& all,
+                   const std::vector<SearchGroup>& searches, const detail::RowOrder& order,
+                   const detail::OutcomeStore& store, SweepSummary& summary) {
+  summary.report = write_side_files(c, trainings, summary);
+  if (!summary.interrupted) c.results->sort(order);
+  add_result_tables(c, all, summary.report);
+  // Last, so that "complete" means every file of the shard is written.
+  const bool ended = !summary.interrupted && summary.stopped_because.empty();
+  summary.report.shard = detail::write_run_record(c.dir, c.spec, all, searches, c.options, store.snapshot(),
+                                                  ended ? "complete" : "interrupted");
+}
+
 }  // namespace
 
 SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, const SweepOptions& options,
@@ -204,11 +280,7 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   detail::SolveDispatch solves(c, !options.timing);
   const std::string results_path = (c.dir / "results.csv").string();
   detail::OutputDirectory out_dir(c.dir);  // locked before anything in DIR is read or changed
-  if (!options.resume && fs::exists(results_path) && fs::file_size(results_path) > 0) {
-    throw Error(fmt::format("{} already holds results; pass --resume to continue it or choose another --out",
-                            results_path));
-  }
-  if (options.resume) detail::check_resumable_record(c.dir);
+  check_output_usable(c, results_path);
   const std::vector<SearchGroup> searches = plan_searches(spec, all);
   const ShardPlan plan(all, searches, options.shard_count);
   const std::vector<Scenario> shard = plan.scenarios(options.shard_index);
@@ -233,58 +305,24 @@ SweepSummary run_sweep(const SuiteSpec& spec, const std::vector<Scenario>& all, 
   const KnownOutcomes done = store.snapshot();
   // Until the run ends, its record says so (a killed run leaves it saying "running").
   detail::write_run_record(c.dir, spec, all, searches, options, done, "running");
-  std::vector<const Scenario*> todo;
-  for (const auto& s : shard) {
-    if (!done.contains(s.id)) todo.push_back(&s);
-  }
+  const std::vector<const Scenario*> todo = scenarios_to_run(shard, done);
   summary.skipped = shard.size() - todo.size();
 
-  const UsableCpus cpus = usable_cpus();
-  summary.cpu_limits = cpus.limits;
-  summary.threads = options.timing ? 1 : (options.jobs > 0 ? options.jobs : cpus.count);
-  summary.jobs_chosen_by =
-      options.timing ? "timing mode" : (options.jobs > 0 ? "requested" : cpus.chosen_by());
-  summary.timing_mode = options.timing ? "serial-timing" : "parallel-throughput";
+  const int usable = choose_threads(options, summary);
   // Every TBB thread of the sweep, training's too, within that count: TBB's own default follows the
   // affinity mask but not a cgroup quota or Slurm's grant, and an arena larger than TBB's limit makes
   // it print a warning on stderr. Timing mode solves on one thread but trains on every usable CPU.
-  const tbb::global_control parallelism(
-      tbb::global_control::max_allowed_parallelism,
-      static_cast<std::size_t>(options.timing ? cpus.count : summary.threads));
+  const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                        static_cast<std::size_t>(options.timing ? usable : summary.threads));
 
   for (const auto& sys : spec.systems) c.problems.push_back(make_problem(sys.name, sys.resolved_params));
   const detail::Trainings trainings =
       detail::train_all(all_needed(shard, my_searches), c.problems, options.stop, observer);
 
-  if (observer) observer->on_start(todo.size(), summary.skipped, my_searches.size());
-  tbb::task_arena arena(summary.threads);
-  if (solves.has_workers()) summary.worker_processes = summary.threads;
-  const detail::References refs(needing_references(todo, my_searches), c, arena, solves);
-  detail::LoopCounts counts;
-  Executor ex(c, trainings, refs, solves, store, order.grid_ids(), counts);
-  run_grid(todo, c, ex, arena, counts);
-  if (!c.stopping()) {
-    run_searches(my_searches, c, ex, store, arena, counts);
-  } else if (!my_searches.empty()) {
-    counts.interrupted = true;  // the searches never started
-  }
-  summary.run = counts.finished.load();
-  summary.converged = counts.converged.load();
-  summary.errors = counts.errors.load();
-  summary.crashed = counts.crashed.load();
-  summary.solving_s = solves.solving_s();
-  summary.stopped_because = c.abort_reason;
-  summary.search_groups = my_searches.size();
-  summary.interrupted = counts.interrupted.load() || (c.stopping() && summary.run < todo.size());
+  solve_shard(c, trainings, todo, my_searches, order, solves, store, summary);
   detail::count_result_rows(done_rows, run_rows, summary);
 
-  summary.report = write_side_files(c, trainings, summary);
-  if (!summary.interrupted) c.results->sort(order);
-  add_result_tables(c, all, summary.report);
-  // Last, so that "complete" means every file of the shard is written.
-  const bool ended = !summary.interrupted && summary.stopped_because.empty();
-  summary.report.shard = detail::write_run_record(c.dir, spec, all, searches, options, store.snapshot(),
-                                                  ended ? "complete" : "interrupted");
+  write_outputs(c, trainings, all, searches, order, store, summary);
   summary.wall_s = watch.wall_s();
   return summary;
 }
