@@ -45,8 +45,10 @@ TimeMetric parse_time_metric(const std::string& text) {
                   best ? fmt::format("did you mean '{}'?", *best) : "expected real_time or cpu_time"));
 }
 
-BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& source_name,
-                                   TimeMetric metric) {
+namespace {
+
+// The document of a Google Benchmark JSON file: an object with a 'benchmarks' array.
+nlohmann::json parse_document(const std::string& text, const std::string& source_name) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
@@ -59,54 +61,78 @@ BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& s
   if (benchmarks == doc.end() || !benchmarks->is_array()) {
     throw Error(fmt::format("{}: not a Google Benchmark JSON file (no 'benchmarks' array)", source_name));
   }
+  return doc;
+}
+
+// The samples of one benchmark name, in the order of first appearance; entries of a name gather there.
+class BenchmarkSlots {
+ public:
+  explicit BenchmarkSlots(std::vector<BenchmarkSamples>& benchmarks) : benchmarks_(benchmarks) {}
+
+  BenchmarkSamples& operator()(const std::string& name) {
+    const auto [it, inserted] = index_.emplace(name, benchmarks_.size());
+    if (inserted) benchmarks_.push_back(BenchmarkSamples{name, {}, {}, false});
+    return benchmarks_[it->second];
+  }
+
+ private:
+  std::vector<BenchmarkSamples>& benchmarks_;
+  std::map<std::string, std::size_t> index_;
+};
+
+// One entry of the 'benchmarks' array into its benchmark's samples: an iteration's time, an error, or
+// an aggregate (which only marks a benchmark that has no iterations).
+void add_entry(const nlohmann::json& entry, const std::string& where, const char* time_key,
+               BenchmarkSlots& slot) {
+  if (!entry.is_object()) throw Error(where + ": not an object");
+  std::string name = string_field(entry, "run_name");
+  if (name.empty()) name = string_field(entry, "name");
+  if (name.empty()) throw Error(where + ": no 'name'");
+  {
+    BenchmarkSamples& s = slot(name);
+    const auto family = entry.find("family_index"), instance = entry.find("per_family_instance_index");
+    if (family != entry.end() && family->is_number_integer()) s.family_index = family->get<long>();
+    if (instance != entry.end() && instance->is_number_integer()) s.instance_index = instance->get<long>();
+  }
+  const std::string run_type = string_field(entry, "run_type");
+  if (!run_type.empty() && run_type != "iteration") {
+    BenchmarkSamples& s = slot(name);
+    s.aggregates_only = s.seconds.empty();
+    return;
+  }
+  BenchmarkSamples& s = slot(name);
+  const auto error = entry.find("error_occurred");
+  if (error != entry.end() && error->is_boolean() && error->get<bool>()) {
+    s.error = string_field(entry, "error_message");
+    if (s.error.empty()) s.error = "error_occurred";
+    return;
+  }
+  const auto time = entry.find(time_key);
+  if (time == entry.end() || !time->is_number() || !std::isfinite(time->get<double>()) ||
+      time->get<double>() < 0.0) {
+    throw Error(
+        fmt::format("{} ('{}'): '{}' is missing or not a finite non-negative number", where, name, time_key));
+  }
+  const std::string unit = string_field(entry, "time_unit");
+  s.seconds.push_back(time->get<double>() * unit_in_seconds(unit.empty() ? "ns" : unit, where));
+  s.aggregates_only = false;
+}
+
+}  // namespace
+
+BenchmarkFile parse_benchmark_json(const std::string& text, const std::string& source_name,
+                                   TimeMetric metric) {
+  const nlohmann::json doc = parse_document(text, source_name);
+  const nlohmann::json& benchmarks = doc.at("benchmarks");
   BenchmarkFile file;
   file.path = source_name;
   const auto context = doc.find("context");
   file.context = context != doc.end() && context->is_object() ? *context : nlohmann::json::object();
 
-  std::map<std::string, std::size_t> index;
-  auto slot = [&](const std::string& name) -> BenchmarkSamples& {
-    const auto [it, inserted] = index.emplace(name, file.benchmarks.size());
-    if (inserted) file.benchmarks.push_back(BenchmarkSamples{name, {}, {}, false});
-    return file.benchmarks[it->second];
-  };
+  BenchmarkSlots slot(file.benchmarks);
   const char* time_key = metric == TimeMetric::kRealTime ? "real_time" : "cpu_time";
-  for (std::size_t i = 0; i < benchmarks->size(); ++i) {
-    const nlohmann::json& entry = (*benchmarks)[i];
-    const std::string where = fmt::format("{}: benchmarks[{}]", source_name, i);
-    if (!entry.is_object()) throw Error(where + ": not an object");
-    std::string name = string_field(entry, "run_name");
-    if (name.empty()) name = string_field(entry, "name");
-    if (name.empty()) throw Error(where + ": no 'name'");
-    {
-      BenchmarkSamples& s = slot(name);
-      const auto family = entry.find("family_index"), instance = entry.find("per_family_instance_index");
-      if (family != entry.end() && family->is_number_integer()) s.family_index = family->get<long>();
-      if (instance != entry.end() && instance->is_number_integer()) s.instance_index = instance->get<long>();
-    }
-    const std::string run_type = string_field(entry, "run_type");
-    if (!run_type.empty() && run_type != "iteration") {
-      BenchmarkSamples& s = slot(name);
-      s.aggregates_only = s.seconds.empty();
-      continue;
-    }
-    BenchmarkSamples& s = slot(name);
-    const auto error = entry.find("error_occurred");
-    if (error != entry.end() && error->is_boolean() && error->get<bool>()) {
-      s.error = string_field(entry, "error_message");
-      if (s.error.empty()) s.error = "error_occurred";
-      continue;
-    }
-    const auto time = entry.find(time_key);
-    if (time == entry.end() || !time->is_number() || !std::isfinite(time->get<double>()) ||
-        time->get<double>() < 0.0) {
-      throw Error(fmt::format("{} ('{}'): '{}' is missing or not a finite non-negative number", where, name,
-                              time_key));
-    }
-    const std::string unit = string_field(entry, "time_unit");
-    s.seconds.push_back(time->get<double>() * unit_in_seconds(unit.empty() ? "ns" : unit, where));
-    s.aggregates_only = false;
-  }
+  for (std::size_t i = 0; i < benchmarks.size(); ++i)
+    add_entry(benchmarks[i], fmt::format("{}: benchmarks[{}]", source_name, i), time_key, slot);
   const bool ordered = std::all_of(file.benchmarks.begin(), file.benchmarks.end(),
                                    [](const BenchmarkSamples& b) { return b.family_index >= 0; });
   if (ordered) {
