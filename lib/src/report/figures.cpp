@@ -122,13 +122,8 @@ Series bound_series(const Box& box, int i, double k_first, double k_last) {
   return s;
 }
 
-}  // namespace
-
-Figure trajectory_figure(const std::string& name, const std::string& title,
-                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part,
-                         const Box* bounds) {
-  const char prefix = part == TrajectoryPart::kStates ? 'x' : 'u';
-  // Components present in any table, by index.
+// The indices of the components (x1, x2, ... or u1, ...) present in any table, ascending.
+std::vector<int> present_components(const std::vector<LabeledTrajectory>& trajectories, char prefix) {
   std::vector<int> components;
   for (const auto& t : trajectories) {
     (void)t.table.require_column("k");
@@ -139,6 +134,38 @@ Figure trajectory_figure(const std::string& name, const std::string& title,
     }
   }
   std::sort(components.begin(), components.end());
+  return components;
+}
+
+// One trajectory's `column` over k; NaN where the table lacks it.
+Series trajectory_series(const LabeledTrajectory& t, const std::string& column, TrajectoryPart part) {
+  Series s;
+  s.title = t.label;
+  const std::size_t k = t.table.require_column("k");
+  const auto col = t.table.column(column);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t r = 0; r < t.table.rows.size(); ++r) {
+    const double kr = number_at(t.table, r, k);
+    const double v = col ? number_at(t.table, r, *col) : nan;
+    if (part == TrajectoryPart::kInputs && std::isnan(v) && !s.y.empty() && !std::isnan(s.y.back())) {
+      // Hold the previous input until this k, then leave a gap.
+      const double held = s.y.back();
+      s.x.push_back(kr);
+      s.y.push_back(held);
+    }
+    s.x.push_back(kr);
+    s.y.push_back(v);
+  }
+  return s;
+}
+
+}  // namespace
+
+Figure trajectory_figure(const std::string& name, const std::string& title,
+                         const std::vector<LabeledTrajectory>& trajectories, TrajectoryPart part,
+                         const Box* bounds) {
+  const char prefix = part == TrajectoryPart::kStates ? 'x' : 'u';
+  const std::vector<int> components = present_components(trajectories, prefix);
   Figure f;
   f.name = name;
   f.title = title;
@@ -151,26 +178,7 @@ Figure trajectory_figure(const std::string& name, const std::string& title,
     p.ylabel = column;
     p.style = part == TrajectoryPart::kStates ? PlotStyle::kLines : PlotStyle::kSteps;
     p.key = c == 0;
-    for (const auto& t : trajectories) {
-      Series s;
-      s.title = t.label;
-      const std::size_t k = t.table.require_column("k");
-      const auto col = t.table.column(column);
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      for (std::size_t r = 0; r < t.table.rows.size(); ++r) {
-        const double kr = number_at(t.table, r, k);
-        const double v = col ? number_at(t.table, r, *col) : nan;
-        if (part == TrajectoryPart::kInputs && std::isnan(v) && !s.y.empty() && !std::isnan(s.y.back())) {
-          // Hold the previous input until this k, then leave a gap.
-          const double held = s.y.back();
-          s.x.push_back(kr);
-          s.y.push_back(held);
-        }
-        s.x.push_back(kr);
-        s.y.push_back(v);
-      }
-      p.series.push_back(std::move(s));
-    }
+    for (const auto& t : trajectories) p.series.push_back(trajectory_series(t, column, part));
     const int index = components[c] - 1;
     if (bounds != nullptr && index < bounds->dim()) {
       double k_first = std::numeric_limits<double>::infinity(), k_last = -k_first;
