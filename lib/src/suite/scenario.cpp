@@ -95,17 +95,21 @@ std::size_t count_scenarios(const SuiteSpec& spec) {
   return saturating_mul(per_profile, spec.studies.solver_profiles.size());
 }
 
-std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
-  const std::size_t total = count_scenarios(spec);
+namespace {
+
+// A suite that expands to more scenarios than it allows is most likely a mistake in its grids.
+void check_expansion_size(const SuiteSpec& spec, std::size_t total, bool force) {
   if (total > spec.max_scenarios && !force) {
     throw SuiteError(spec.max_scenarios_location,
                      fmt::format("suite '{}' expands to {} scenarios, more than max_scenarios = {} (raise "
                                  "max_scenarios or force the expansion)",
                                  spec.name, total, spec.max_scenarios));
   }
+}
 
+// The profiles studies.solver_profiles names, in its order.
+std::vector<const SolverProfile*> solver_profiles_of(const SuiteSpec& spec) {
   std::vector<const SolverProfile*> profiles;
-  std::vector<std::string> solver_parts;
   for (const auto& name : spec.studies.solver_profiles) {
     const SolverProfile* p = spec.find_solver_profile(name);
     if (p == nullptr) {
@@ -113,8 +117,33 @@ std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
                        fmt::format("studies.solver_profiles names an undefined profile '{}'", name));
     }
     profiles.push_back(p);
-    solver_parts.push_back(detail::canonical_solver(p->settings));
   }
+  return profiles;
+}
+
+// `s` (not yet in `out`) must not share its id with a scenario before it; `seen` indexes `out` by id.
+void check_unique_id(const Scenario& s, const std::vector<Scenario>& out,
+                     std::unordered_map<std::string, std::size_t>& seen, const SystemSpec& sys) {
+  if (auto [it, inserted] = seen.try_emplace(s.id, out.size()); !inserted) {
+    // The parser rejects repeated content, so this is a 64-bit hash collision.
+    const Scenario& other = out[it->second];
+    throw SuiteError(sys.location,
+                     fmt::format("scenario id {} is shared by ({}, {}, N={}, x0 #{}) and ({}, {}, N={}, "
+                                 "x0 #{})",
+                                 s.id, other.system_label, other.terminal_label, other.horizon,
+                                 other.x0_index, s.system_label, s.terminal_label, s.horizon, s.x0_index));
+  }
+}
+
+}  // namespace
+
+std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
+  const std::size_t total = count_scenarios(spec);
+  check_expansion_size(spec, total, force);
+
+  const std::vector<const SolverProfile*> profiles = solver_profiles_of(spec);
+  std::vector<std::string> solver_parts;
+  for (const SolverProfile* p : profiles) solver_parts.push_back(detail::canonical_solver(p->settings));
 
   std::vector<Scenario> out;
   out.reserve(total);
@@ -151,16 +180,7 @@ std::vector<Scenario> expand(const SuiteSpec& spec, bool force) {
             s.reference = spec.reference;
             s.id = hex16(fnv1a64(
                 prefix + canonical_rest(horizon, s.x0, s.closed_loop, s.reference, solver_parts[pi])));
-            if (auto [it, inserted] = seen.try_emplace(s.id, out.size()); !inserted) {
-              // The parser rejects repeated content, so this is a 64-bit hash collision.
-              const Scenario& other = out[it->second];
-              throw SuiteError(
-                  sys.location,
-                  fmt::format("scenario id {} is shared by ({}, {}, N={}, x0 #{}) and ({}, {}, N={}, "
-                              "x0 #{})",
-                              s.id, other.system_label, other.terminal_label, other.horizon, other.x0_index,
-                              s.system_label, s.terminal_label, s.horizon, s.x0_index));
-            }
+            check_unique_id(s, out, seen, sys);
             out.push_back(std::move(s));
           }
         }
