@@ -123,6 +123,61 @@ void parse_profile_list(const TomlReader& r, const toml::node& node, SuiteSpec& 
   return out;
 }
 
+// Where a curve's constants come from instead: the certificate of a system's terminal. Giving the
+// constants as well would leave it unclear which ones count.
+[[nodiscard]] CurveCertificateSource parse_curve_certificate(const TomlReader& r, const toml::node& n,
+                                                             const toml::table& t, const std::string& path,
+                                                             const Names& constants, const SuiteSpec& spec) {
+  const std::string cpath = child(path, "certificate");
+  const toml::table& ct = r.expect_table(n, cpath);
+  r.check_keys(ct, cpath, {"system", "terminal"});
+  CurveCertificateSource src;
+  src.system = expect_system_label(r, r.require(ct, cpath, "system"), child(cpath, "system"), spec).label;
+  src.terminal =
+      expect_terminal_label(r, r.require(ct, cpath, "terminal"), child(cpath, "terminal"), spec).label;
+  for (const auto& k : constants) {
+    if (const auto* given = t.get(k)) {
+      r.fail(r.at(*given), fmt::format("'{}' comes from the certificate; give either 'certificate' or the "
+                                       "constants, not both",
+                                       child(path, k)));
+    }
+  }
+  return src;
+}
+
+// The constants of a curve given in the file: gamma (seed curves) or C and rho, then epsilon and vbar.
+void parse_curve_constants(const TomlReader& r, const toml::table& t, const std::string& path, CurveSpec& c) {
+  if (c.kind == kSeedHorizonVsC) {
+    const toml::node& gamma = r.require(t, path, "gamma");
+    c.gamma = r.expect_number(gamma, child(path, "gamma"));
+    if (!(c.gamma > 1.0)) r.fail(r.at(gamma), fmt::format("'{}.gamma' must be > 1, got {}", path, c.gamma));
+  } else {
+    const toml::node& C = r.require(t, path, "C");
+    c.C = r.expect_number(C, child(path, "C"));
+    if (!(c.C >= 1.0)) r.fail(r.at(C), fmt::format("'{}.C' must be >= 1, got {}", path, c.C));
+    const toml::node& rho = r.require(t, path, "rho");
+    c.rho = r.expect_number(rho, child(path, "rho"));
+    if (!(c.rho > 0.0 && c.rho < 1.0))
+      r.fail(r.at(rho), fmt::format("'{}.rho' must lie in (0, 1), got {}", path, c.rho));
+  }
+  c.epsilon = r.expect_positive(r.require(t, path, "epsilon"), child(path, "epsilon"));
+  const toml::node& vbar = r.require(t, path, "vbar");
+  c.vbar = r.expect_number(vbar, child(path, "vbar"));
+  if (c.vbar < 0.0) r.fail(r.at(vbar), fmt::format("'{}.vbar' must be >= 0, got {}", path, c.vbar));
+}
+
+// The readings of a seed curve's horizon bound: A, B or both (the default).
+[[nodiscard]] std::vector<horizon::Reading> parse_readings(const TomlReader& r, const toml::table& t,
+                                                           const std::string& path) {
+  std::string reading = "both";
+  if (const auto* n = t.get("reading"))
+    reading = r.expect_choice(*n, child(path, "reading"), {"A", "B", "both"});
+  std::vector<horizon::Reading> readings;
+  if (reading != "B") readings.push_back(horizon::Reading::kA);
+  if (reading != "A") readings.push_back(horizon::Reading::kB);
+  return readings;
+}
+
 [[nodiscard]] CurveSpec parse_curve(const TomlReader& r, const toml::table& t, const std::string& path,
                                     const SuiteSpec& spec) {
   CurveSpec c;
@@ -142,48 +197,11 @@ void parse_profile_list(const TomlReader& r, const toml::node& node, SuiteSpec& 
              : parse_tail_values(r, r.require(t, path, "tail"), child(path, "tail"));
 
   if (const auto* n = t.get("certificate")) {
-    const std::string cpath = child(path, "certificate");
-    const toml::table& ct = r.expect_table(*n, cpath);
-    r.check_keys(ct, cpath, {"system", "terminal"});
-    CurveCertificateSource src;
-    src.system = expect_system_label(r, r.require(ct, cpath, "system"), child(cpath, "system"), spec).label;
-    src.terminal =
-        expect_terminal_label(r, r.require(ct, cpath, "terminal"), child(cpath, "terminal"), spec).label;
-    for (const auto& k : constants) {
-      if (const auto* given = t.get(k)) {
-        r.fail(r.at(*given), fmt::format("'{}' comes from the certificate; give either 'certificate' or the "
-                                         "constants, not both",
-                                         child(path, k)));
-      }
-    }
-    c.certificate = std::move(src);
-  } else if (seed) {
-    const toml::node& gamma = r.require(t, path, "gamma");
-    c.gamma = r.expect_number(gamma, child(path, "gamma"));
-    if (!(c.gamma > 1.0)) r.fail(r.at(gamma), fmt::format("'{}.gamma' must be > 1, got {}", path, c.gamma));
+    c.certificate = parse_curve_certificate(r, *n, t, path, constants, spec);
   } else {
-    const toml::node& C = r.require(t, path, "C");
-    c.C = r.expect_number(C, child(path, "C"));
-    if (!(c.C >= 1.0)) r.fail(r.at(C), fmt::format("'{}.C' must be >= 1, got {}", path, c.C));
-    const toml::node& rho = r.require(t, path, "rho");
-    c.rho = r.expect_number(rho, child(path, "rho"));
-    if (!(c.rho > 0.0 && c.rho < 1.0))
-      r.fail(r.at(rho), fmt::format("'{}.rho' must lie in (0, 1), got {}", path, c.rho));
+    parse_curve_constants(r, t, path, c);
   }
-  if (!c.certificate) {
-    c.epsilon = r.expect_positive(r.require(t, path, "epsilon"), child(path, "epsilon"));
-    const toml::node& vbar = r.require(t, path, "vbar");
-    c.vbar = r.expect_number(vbar, child(path, "vbar"));
-    if (c.vbar < 0.0) r.fail(r.at(vbar), fmt::format("'{}.vbar' must be >= 0, got {}", path, c.vbar));
-  }
-
-  if (seed) {
-    std::string reading = "both";
-    if (const auto* n = t.get("reading"))
-      reading = r.expect_choice(*n, child(path, "reading"), {"A", "B", "both"});
-    if (reading != "B") c.readings.push_back(horizon::Reading::kA);
-    if (reading != "A") c.readings.push_back(horizon::Reading::kB);
-  }
+  if (seed) c.readings = parse_readings(r, t, path);
 
   // Evaluate a curve with given constants now, so that a point outside the formula's domain is a
   // suite error, not a failure half-way through a run.
