@@ -130,6 +130,21 @@ std::string submit(const std::string& args) {
   return id;
 }
 
+// How the suite divides (sweep/shard_plan.hpp): more shards than units leave some empty, which even
+// --parsable says.
+void print_division(const SlurmArgs& a, std::size_t scenarios, std::size_t units) {
+  const auto shards = static_cast<std::size_t>(a.shards);
+  if (!a.parsable || units < shards) {
+    fmt::print(stderr, "{}: {} scenario{} in {} unit{} of work over {} shard{}{}\n", a.suite, scenarios,
+               scenarios == 1 ? "" : "s", units, units == 1 ? "" : "s", a.shards, a.shards == 1 ? "" : "s",
+               units < shards
+                   ? fmt::format(" ({} will be empty: a search group stays with its grid loops and "
+                                 "the groups its horizon matches link)",
+                                 shards - units)
+                   : std::string());
+  }
+}
+
 int run_slurm(const SlurmArgs& a) {
   if (a.shards < 1) throw UsageError(fmt::format("--shards must be >= 1, got {}", a.shards));
   if (a.cpus_per_task < 1)
@@ -150,18 +165,7 @@ int run_slurm(const SlurmArgs& a) {
   const std::string merge_file = (p.slurm / "merge.sbatch").string();
   write_file_text(shards_file, shard_script(a, p, name));
   write_file_text(merge_file, merge_script(a, p, name));
-  // How the suite divides (sweep/shard_plan.hpp): more shards than units leave some empty.
-  const std::size_t units = plan.units();
-  const auto shards = static_cast<std::size_t>(a.shards);
-  if (!a.parsable || units < shards) {
-    fmt::print(stderr, "{}: {} scenario{} in {} unit{} of work over {} shard{}{}\n", a.suite, all.size(),
-               all.size() == 1 ? "" : "s", units, units == 1 ? "" : "s", a.shards, a.shards == 1 ? "" : "s",
-               units < shards
-                   ? fmt::format(" ({} will be empty: a search group stays with its grid loops and "
-                                 "the groups its horizon matches link)",
-                                 shards - units)
-                   : std::string());
-  }
+  print_division(a, all.size(), plan.units());
   if (a.dry_run) {
     fmt::print(
         "wrote {} and {}; to submit:\n  id=$(sbatch --parsable {}) && sbatch --dependency=afterok:$id {}\n",
