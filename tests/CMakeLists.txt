@@ -38,3 +38,7 @@ set_tests_properties(scripts.early_exit_pipelines PROPERTIES LABELS unit)
 add_test(NAME scripts.extending_code
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/extending_code_matches.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.extending_code PROPERTIES LABELS unit)
+# A function longer than a screen mixes several steps; keep lib/ and tools/ below 60 lines a function.
+add_test(NAME scripts.function_length
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-function-length.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.function_length PROPERTIES LABELS unit)
