@@ -59,23 +59,15 @@ TableComparison compare_table(const CsvTable& base, const CsvTable& candidate,
              new_rows = rows_by_key(candidate, out.key_columns);
   const std::vector<std::string> columns = compared_columns(base, candidate, absent_is_empty, schema, out);
   out.columns_compared = columns.size();
-  for (const auto& [key, b] : base_rows) {
-    const auto it = new_rows.find(key);
-    if (it == new_rows.end()) {
-      out.differences.push_back({key, "", "(row)", "", base.location(b)});
-      continue;
-    }
-    ++out.rows_compared;
-    for (const auto& name : columns) {
-      const std::string x = field(base, b, name), y = field(candidate, it->second, name);
-      if (!fields_agree(x, y, settings.rtol, settings.atol))
-        out.differences.push_back(
-            {key, name, x, y, base.location(b) + " vs " + candidate.location(it->second)});
-    }
-  }
-  for (const auto& [key, n] : new_rows) {
-    if (!base_rows.contains(key)) out.differences.push_back({key, "", "", "(row)", candidate.location(n)});
-  }
+  pair_rows(
+      base, candidate, base_rows, new_rows, out.rows_compared, out.differences,
+      [&](const std::string& key, std::size_t b, std::size_t n) {
+        for (const auto& name : columns) {
+          const std::string x = field(base, b, name), y = field(candidate, n, name);
+          if (!fields_agree(x, y, settings.rtol, settings.atol))
+            out.differences.push_back({key, name, x, y, base.location(b) + " vs " + candidate.location(n)});
+        }
+      });
   return out;
 }
 

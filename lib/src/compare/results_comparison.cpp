@@ -156,29 +156,22 @@ ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidat
     return !fields_agree(base.rows[b][cb], candidate.rows[n][cn], settings.rtol, settings.atol);
   };
   std::vector<std::vector<double>> timing_base(columns.timings.size()), timing_new(columns.timings.size());
-  for (const auto& [id, b] : base_rows) {
-    const auto it = new_rows.find(id);
-    if (it == new_rows.end()) {
-      out.differences.push_back({id, "", "(row)", "", base.location(b)});
-      continue;
-    }
-    ++out.rows_compared;
-    const std::size_t n = it->second;
-    for (const auto& [cb, cn] : columns.results) {
-      if (disagree(b, n, cb, cn)) {
-        out.differences.push_back({id, base.header[cb], base.rows[b][cb], candidate.rows[n][cn],
-                                   base.location(b) + " vs " + candidate.location(n)});
-      }
-    }
-    for (const auto& [cb, cn] : columns.statistics) out.statistics_differ += disagree(b, n, cb, cn) ? 1 : 0;
-    for (std::size_t k = 0; k < columns.timings.size(); ++k) {
-      timing_base[k].push_back(parse_number(base.rows[b][columns.timings[k].first]).value_or(kNaN));
-      timing_new[k].push_back(parse_number(candidate.rows[n][columns.timings[k].second]).value_or(kNaN));
-    }
-  }
-  for (const auto& [id, n] : new_rows) {
-    if (!base_rows.count(id)) out.differences.push_back({id, "", "", "(row)", candidate.location(n)});
-  }
+  pair_rows(
+      base, candidate, base_rows, new_rows, out.rows_compared, out.differences,
+      [&](const std::string& id, std::size_t b, std::size_t n) {
+        for (const auto& [cb, cn] : columns.results) {
+          if (disagree(b, n, cb, cn)) {
+            out.differences.push_back({id, base.header[cb], base.rows[b][cb], candidate.rows[n][cn],
+                                       base.location(b) + " vs " + candidate.location(n)});
+          }
+        }
+        for (const auto& [cb, cn] : columns.statistics)
+          out.statistics_differ += disagree(b, n, cb, cn) ? 1 : 0;
+        for (std::size_t k = 0; k < columns.timings.size(); ++k) {
+          timing_base[k].push_back(parse_number(base.rows[b][columns.timings[k].first]).value_or(kNaN));
+          timing_new[k].push_back(parse_number(candidate.rows[n][columns.timings[k].second]).value_or(kNaN));
+        }
+      });
   for (std::size_t k = 0; k < columns.timings.size(); ++k) {
     out.timings.push_back(
         compare_timing(base.header[columns.timings[k].first], timing_base[k], timing_new[k], settings));

@@ -75,6 +75,28 @@ ResultsComparison compare_results(const CsvTable& base, const CsvTable& candidat
 std::map<std::string, std::size_t> rows_by_key(const CsvTable& t,
                                                const std::vector<std::string>& key_columns);
 
+/// Pairs the rows of two files by key: calls `matched(key, base_row, new_row)` for each key of both, in
+/// key order, and counts it in `rows_compared`. A key of one file only is a "(row)" difference, the
+/// base's among the matched keys in that order, the new file's after them.
+template <class Matched>
+void pair_rows(const CsvTable& base, const CsvTable& candidate,
+               const std::map<std::string, std::size_t>& base_rows,
+               const std::map<std::string, std::size_t>& new_rows, std::size_t& rows_compared,
+               std::vector<ResultDifference>& differences, Matched matched) {
+  for (const auto& [key, b] : base_rows) {
+    const auto it = new_rows.find(key);
+    if (it == new_rows.end()) {
+      differences.push_back({key, "", "(row)", "", base.location(b)});
+      continue;
+    }
+    ++rows_compared;
+    matched(key, b, it->second);
+  }
+  for (const auto& [key, n] : new_rows) {
+    if (!base_rows.contains(key)) differences.push_back({key, "", "", "(row)", candidate.location(n)});
+  }
+}
+
 /// Whether two fields agree under the tolerances (see the file comment).
 bool fields_agree(const std::string& a, const std::string& b, double rtol, double atol);
 
