@@ -21,6 +21,23 @@ Vector random_in(const Box& box, std::mt19937& rng, double shrink = 0.8) {
   return z;
 }
 
+// The probes of a central difference in component j of z = (x, u): z + h e_j and z - h e_j.
+struct Probes {
+  Vector xp, up, xm, um;
+};
+Probes central_probes(const Vector& x, const Vector& u, int j, double h) {
+  Probes p{x, u, x, u};
+  const auto nx = static_cast<int>(x.size());
+  if (j < nx) {
+    p.xp(j) += h;
+    p.xm(j) -= h;
+  } else {
+    p.up(j - nx) += h;
+    p.um(j - nx) -= h;
+  }
+  return p;
+}
+
 class SystemDerivatives : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SystemDerivatives, JacobiansMatchFiniteDifferences) {
@@ -36,14 +53,7 @@ TEST_P(SystemDerivatives, JacobiansMatchFiniteDifferences) {
     EXPECT_LE((fx - s.f(x, u)).norm(), 1e-14 * (1 + fx.norm()));
     const double h = 1e-6;
     for (int j = 0; j < nx + nu; ++j) {
-      Vector xp = x, xm = x, up = u, um = u;
-      if (j < nx) {
-        xp(j) += h;
-        xm(j) -= h;
-      } else {
-        up(j - nx) += h;
-        um(j - nx) -= h;
-      }
+      const auto [xp, up, xm, um] = central_probes(x, u, j, h);
       const Vector fd = (s.f(xp, up) - s.f(xm, um)) / (2 * h);
       const Vector exact = j < nx ? Vector(A.col(j)) : Vector(B.col(j - nx));
       EXPECT_LE((fd - exact).norm(), 1e-6 * (1 + exact.norm())) << GetParam() << " column " << j;
@@ -68,14 +78,7 @@ TEST_P(SystemDerivatives, LambdaHessianMatchesFiniteDifferencesOfJacobian) {
     const double h = 1e-5;
     Matrix fd(nz, nz);
     for (int j = 0; j < nz; ++j) {
-      Vector xp = x, xm = x, up = u, um = u;
-      if (j < nx) {
-        xp(j) += h;
-        xm(j) -= h;
-      } else {
-        up(j - nx) += h;
-        um(j - nx) -= h;
-      }
+      const auto [xp, up, xm, um] = central_probes(x, u, j, h);
       auto grad = [&](const Vector& xx, const Vector& uu) {
         Vector fx(nx);
         Matrix A(nx, nx), B(nx, nu);
