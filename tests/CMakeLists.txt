@@ -42,3 +42,7 @@ set_tests_properties(scripts.extending_code PROPERTIES LABELS unit)
 add_test(NAME scripts.function_length
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-function-length.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.function_length PROPERTIES LABELS unit)
+# A page that names a moved or renamed file points at nothing; every path the docs name must exist.
+add_test(NAME scripts.doc_paths
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/doc_paths_exist.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.doc_paths PROPERTIES LABELS unit)
