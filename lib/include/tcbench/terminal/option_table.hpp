@@ -161,7 +161,7 @@ class OptionTable {
   [[nodiscard]] Complaint first_complaint(const O& options) const {
     for (const std::size_t i : check_order_) {
       if (!specs_[i].check) continue;
-      if (Complaint c = specs_[i].check(options)) return fmt::format("option '{}' {}", specs_[i].name, *c);
+      if (Complaint c = specs_[i].check(options)) return keyed(specs_[i].name, *c);
     }
     return std::nullopt;
   }
@@ -171,10 +171,14 @@ class OptionTable {
   }
   /// "strategy 'NAME': option 'KEY' ...", the one form of every strategy's complaints.
   [[nodiscard]] std::string message(const std::string& key, const std::string& complaint) const {
-    return fmt::format("strategy '{}': option '{}' {}", strategy_, key, complaint);
+    return fmt::format("strategy '{}': {}", strategy_, keyed(key, complaint));
   }
 
  private:
+  // "option 'KEY' ...": the one form of a complaint about a key, in read() and in the checks alike.
+  [[nodiscard]] static std::string keyed(const std::string& key, const std::string& complaint) {
+    return fmt::format("option '{}' {}", key, complaint);
+  }
   // Indices of the specs in the order of `keys` (every key once; empty: declaration order).
   [[nodiscard]] std::vector<std::size_t> order(const std::vector<std::string>& keys) const {
     std::vector<std::size_t> out;
